@@ -1,0 +1,15 @@
+# The DEM core library and the `slagdem` command. C++20, no OpenFOAM.
+file(GLOB_RECURSE SLAGDEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slagdem/*.cpp)
+add_library(slagdem_core STATIC ${SLAGDEM_CORE_SOURCES})
+target_include_directories(slagdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(slagdem_core PUBLIC cxx_std_20)
+set_target_properties(slagdem_core PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(slagdem_core PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
+target_compile_options(slagdem_core PRIVATE -Wall -Wextra -Wpedantic)
+if(SLAGDEM_NATIVE)
+  target_compile_options(slagdem_core PUBLIC -march=native)
+endif()
+
+add_executable(slagdem app/main.cpp)
+target_link_libraries(slagdem PRIVATE slagdem_core CLI11::CLI11)
+target_compile_options(slagdem PRIVATE -Wall -Wextra)

@@ -1,0 +1,38 @@
+// Rolling model `epsd2` (elastic-plastic spring, no dashpot), as LIGGGHTS 3.8
+// (rolling_model_epsd2; Ai et al., Powder Technol. 206 (2011), model C without damping):
+//   k_r = k_t R*^2,  M_r += k_r w_r,t dt  (w_r,t: w_r with its component along n removed),
+//   |M_r| <= mu_r |F_n| R* (F_n elastic + damping), torque -M_r on i, +M_r on j.
+// M_r is kept per contact and forgotten when the contact ends. Against a wall LIGGGHTS uses
+// the contact-point spin w_i (R - delta/2)/(R - delta) as w_r; slagdem does the same.
+#pragma once
+
+#include <cmath>
+
+#include "slagdem/contact/contact.hpp"
+#include "slagdem/contact/pair_coeffs.hpp"
+
+namespace slagdem::contact {
+
+struct RollingEpsd2 {
+  static constexpr const char* name = "epsd2";
+  static constexpr int history_size = 3;  // M_r [N m]
+
+  static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double* hist,
+                   double dt, ContactResult& out) {
+    Vec3 wr = c.wall ? Vec3(c.wi * (c.cri / c.dist)) : Vec3(c.wi - c.wj);
+    wr -= wr.dot(c.n) * c.n;
+    const double kr = ns.kt * c.reff * c.reff;
+    Vec3 m(hist[0], hist[1], hist[2]);
+    m += (dt * kr) * wr;
+    const double mag = m.norm();
+    const double limit = std::fabs(ns.fn) * c.reff * p.rolling_friction;
+    if (mag > limit) m *= limit / mag;
+    hist[0] = m.x();
+    hist[1] = m.y();
+    hist[2] = m.z();
+    out.torque_i -= m;
+    out.torque_j += m;
+  }
+};
+
+}  // namespace slagdem::contact

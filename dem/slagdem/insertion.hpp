@@ -1,0 +1,25 @@
+// Initial particles: random sequential insertion in a cylinder, or a particle CSV file.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "slagdem/case.hpp"
+#include "slagdem/particles.hpp"
+
+namespace slagdem {
+
+// Raised when the requested particles cannot all be placed; says how many fit.
+struct InsertionError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+  std::int64_t placed = 0;
+};
+
+// Exactly c.particles.count non-overlapping spheres at rest, centres uniform in the cylinder of
+// radius R_ins - R about the axis (spheres wholly inside R_ins) and in the case's z range
+// (wholly inside it when z has walls; across the periodic boundary otherwise), reproducible
+// from c.particles.insertion.seed. Ids are 1..n.
+Particles insert_random_cylinder(const Case& c);
+
+}  // namespace slagdem

@@ -1,0 +1,229 @@
+#include "slagdem/io/checkpoint.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "slagdem/io/output.hpp"
+
+namespace slagdem::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[8] = {'S', 'L', 'G', 'D', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Writer {
+  std::string buf;
+  template <class T>
+  void put(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T>
+  void put_vec(const std::vector<T>& v) {
+    put<std::uint64_t>(v.size());
+    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+
+struct Reader {
+  const std::string& buf;
+  std::size_t pos = 0;
+  std::string file;
+  template <class T>
+  T get() {
+    if (pos + sizeof(T) > buf.size()) throw std::runtime_error(fmt::format("{}: checkpoint truncated", file));
+    T v;
+    std::memcpy(&v, buf.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void get_vec(std::vector<T>& v, std::size_t expect = static_cast<std::size_t>(-1)) {
+    const auto n = get<std::uint64_t>();
+    if ((expect != static_cast<std::size_t>(-1) && n != expect) || pos + n * sizeof(T) > buf.size())
+      throw std::runtime_error(fmt::format("{}: checkpoint does not match the run (array size {})", file, n));
+    v.resize(n);
+    std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+  }
+};
+
+std::string read_all(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", f.string()));
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Returns the payload if the file is complete and its checksum matches.
+std::optional<std::string> payload_of(const fs::path& f, std::string& why) {
+  std::string all;
+  try {
+    all = read_all(f);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+  const std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (all.size() < head + sizeof(std::uint64_t) || std::memcmp(all.data(), kMagic, sizeof kMagic) != 0) {
+    why = "not a slagdem checkpoint or truncated header";
+    return std::nullopt;
+  }
+  std::uint32_t version;
+  std::uint64_t size;
+  std::memcpy(&version, all.data() + sizeof kMagic, sizeof version);
+  std::memcpy(&size, all.data() + sizeof kMagic + sizeof version, sizeof size);
+  if (version != kVersion) {
+    why = fmt::format("checkpoint version {} (this slagdem reads {})", version, kVersion);
+    return std::nullopt;
+  }
+  if (all.size() != head + size + sizeof(std::uint64_t)) {
+    why = fmt::format("truncated: {} bytes, expected {}", all.size(), head + size + sizeof(std::uint64_t));
+    return std::nullopt;
+  }
+  std::string payload = all.substr(head, size);
+  std::uint64_t sum;
+  std::memcpy(&sum, all.data() + head + size, sizeof sum);
+  if (sum != fnv1a(payload)) {
+    why = "checksum mismatch (damaged file)";
+    return std::nullopt;
+  }
+  return payload;
+}
+
+std::int64_t step_of(const fs::path& f) {
+  const std::string s = f.stem().string();  // step-000000123
+  try {
+    return std::stoll(s.substr(5));
+  } catch (...) {
+    return -1;
+  }
+}
+
+std::vector<fs::path> list_checkpoints(const fs::path& dir) {
+  std::vector<fs::path> v;
+  const fs::path cdir = dir / "checkpoints";
+  if (!fs::is_directory(cdir)) return v;
+  for (const auto& e : fs::directory_iterator(cdir))
+    if (e.path().extension() == ".ckpt" && e.path().stem().string().rfind("step-", 0) == 0) v.push_back(e.path());
+  std::sort(v.begin(), v.end(), [](const fs::path& a, const fs::path& b) { return step_of(a) < step_of(b); });
+  return v;
+}
+
+}  // namespace
+
+fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSchedule& sched) {
+  const Particles& p = s.particles();
+  Writer w;
+  w.put<std::int64_t>(s.step_count);
+  w.put<double>(s.time);
+  w.put<double>(s.dt);
+  w.put<std::int64_t>(s.sorts);
+  w.put<std::int64_t>(s.neighbor_list().builds);
+  w.put<std::int32_t>(s.history_size());
+  w.put(s.counts());
+  w.put(sched);
+  w.put_vec(p.id);
+  w.put_vec(p.x);
+  w.put_vec(p.v);
+  w.put_vec(p.omega);
+  w.put_vec(p.f);
+  w.put_vec(p.torque);
+  w.put_vec(p.radius);
+  w.put_vec(p.material);
+  w.put_vec(p.x_build);
+  w.put<std::int32_t>(p.n_walls);
+  w.put_vec(p.wall_history);
+  const NeighborList::Saved h = s.neighbor_list().save_history(p);
+  w.put_vec(h.keys);
+  w.put_vec(h.values);
+
+  std::string file;
+  file.append(kMagic, sizeof kMagic);
+  const std::uint32_t version = kVersion;
+  const std::uint64_t size = w.buf.size();
+  file.append(reinterpret_cast<const char*>(&version), sizeof version);
+  file.append(reinterpret_cast<const char*>(&size), sizeof size);
+  file += w.buf;
+  const std::uint64_t sum = fnv1a(w.buf);
+  file.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+
+  const fs::path cdir = dir / "checkpoints";
+  fs::create_directories(cdir);
+  const fs::path target = cdir / fmt::format("step-{:012d}.ckpt", s.step_count);
+  write_file_atomic(target, file);
+  // keep the new one and the one before it
+  std::vector<fs::path> all = list_checkpoints(dir);
+  for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k]);
+  return target;
+}
+
+std::optional<fs::path> find_checkpoint(const fs::path& dir, std::vector<std::string>& warnings) {
+  std::vector<fs::path> all = list_checkpoints(dir);
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    std::string why;
+    if (payload_of(*it, why)) return *it;
+    warnings.push_back(fmt::format("checkpoint {} is unusable: {}; trying the previous one", it->string(), why));
+  }
+  return std::nullopt;
+}
+
+OutputSchedule read_checkpoint(const fs::path& file, System& s) {
+  std::string why;
+  const std::optional<std::string> payload = payload_of(file, why);
+  if (!payload) throw std::runtime_error(fmt::format("{}: {}", file.string(), why));
+  Reader r{*payload, 0, file.string()};
+  const auto step = r.get<std::int64_t>();
+  const auto time = r.get<double>();
+  const auto dt = r.get<double>();
+  const auto sorts = r.get<std::int64_t>();
+  const auto builds = r.get<std::int64_t>();
+  const auto hist = r.get<std::int32_t>();
+  const auto counts = r.get<ContactCounts>();
+  const auto sched = r.get<OutputSchedule>();
+  if (hist != s.history_size())
+    throw std::runtime_error(fmt::format("{}: written with another contact model (history size {}, this case {})",
+                                         file.string(), hist, s.history_size()));
+  Particles p;
+  r.get_vec(p.id);
+  const std::size_t n = p.id.size();
+  r.get_vec(p.x, n);
+  r.get_vec(p.v, n);
+  r.get_vec(p.omega, n);
+  r.get_vec(p.f, n);
+  r.get_vec(p.torque, n);
+  r.get_vec(p.radius, n);
+  r.get_vec(p.material, n);
+  r.get_vec(p.x_build, n);
+  p.n_walls = r.get<std::int32_t>();
+  r.get_vec(p.wall_history, n * static_cast<std::size_t>(p.n_walls) * kWallHistorySize);
+  NeighborList::Saved h;
+  r.get_vec(h.keys);
+  r.get_vec(h.values, h.keys.size() * static_cast<std::size_t>(hist));
+  p.mass.resize(n);
+  p.inv_mass.resize(n);
+  p.inv_inertia.resize(n);
+  s.set_particles(std::move(p));
+  s.step_count = step;
+  s.time = time;
+  s.dt = dt;
+  s.sorts = sorts;
+  s.rebuild_from_build_positions(h);
+  s.neighbor_list().builds = builds;  // after the rebuild, which counts itself
+  s.counts() = counts;
+  return sched;
+}
+
+}  // namespace slagdem::io

@@ -1,0 +1,122 @@
+#include "slagdem/io/output.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace slagdem::io {
+
+void write_file_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp.string(), std::strerror(errno)));
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write {} (disk full?)", tmp.string()));
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
+}
+
+std::vector<std::uint32_t> id_order(const Particles& p) {
+  std::vector<std::uint32_t> idx(p.size());
+  std::iota(idx.begin(), idx.end(), 0u);
+  std::sort(idx.begin(), idx.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  return idx;
+}
+
+std::string particle_csv(const System& s) {
+  const Particles& p = s.particles();
+  const Case& c = s.config();
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n");
+  for (const std::uint32_t i : id_order(p)) {
+    fmt::format_to(std::back_inserter(b), "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n",
+                   p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(), p.v[i].x(), p.v[i].y(), p.v[i].z(),
+                   p.omega[i].x(), p.omega[i].y(), p.omega[i].z(), p.radius[i],
+                   c.materials[static_cast<std::size_t>(p.material[i])].name);
+  }
+  return fmt::to_string(b);
+}
+
+namespace {
+struct Appended {
+  std::string header;  // DataArray elements
+  std::string data;    // raw blocks, each led by its UInt64 byte count
+  template <class T>
+  void add(const std::string& xml_open, const std::vector<T>& values) {
+    header += fmt::format("{} format=\"appended\" offset=\"{}\"/>\n", xml_open, data.size());
+    const std::uint64_t bytes = values.size() * sizeof(T);
+    data.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+    data.append(reinterpret_cast<const char*>(values.data()), bytes);
+  }
+};
+}  // namespace
+
+std::string particle_vtp(const System& s) {
+  const Particles& p = s.particles();
+  const std::vector<std::uint32_t> order = id_order(p);
+  const std::size_t n = order.size();
+  std::vector<double> pts(3 * n), vel(3 * n), om(3 * n), rad(n);
+  std::vector<std::int64_t> ids(n), conn(n), offs(n);
+  std::vector<std::int32_t> mat(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    for (int d = 0; d < 3; ++d) {
+      pts[3 * k + d] = p.x[i][d];
+      vel[3 * k + d] = p.v[i][d];
+      om[3 * k + d] = p.omega[i][d];
+    }
+    rad[k] = p.radius[i];
+    ids[k] = p.id[i];
+    mat[k] = p.material[i];
+    conn[k] = static_cast<std::int64_t>(k);
+    offs[k] = static_cast<std::int64_t>(k + 1);
+  }
+  Appended a;
+  std::string points, verts, pdata;
+  a.add(R"(<DataArray type="Float64" Name="Points" NumberOfComponents="3")", pts);
+  points.swap(a.header);
+  a.add(R"(<DataArray type="Int64" Name="connectivity")", conn);
+  a.add(R"(<DataArray type="Int64" Name="offsets")", offs);
+  verts.swap(a.header);
+  a.add(R"(<DataArray type="Int64" Name="id")", ids);
+  a.add(R"(<DataArray type="Float64" Name="radius")", rad);
+  a.add(R"(<DataArray type="Int32" Name="material")", mat);
+  a.add(R"(<DataArray type="Float64" Name="velocity" NumberOfComponents="3")", vel);
+  a.add(R"(<DataArray type="Float64" Name="omega" NumberOfComponents="3")", om);
+  pdata.swap(a.header);
+  std::string out = fmt::format(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      "<PolyData>\n<Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n<PointData Scalars=\"radius\">\n{1}</PointData>\n<Points>\n{2}</Points>\n"
+      "<Verts>\n{3}</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_",
+      n, pdata, points, verts);
+  out += a.data;
+  out += "\n</AppendedData>\n</VTKFile>\n";
+  return out;
+}
+
+std::string particle_pvd(const std::vector<std::pair<double, std::string>>& frames) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, file] : frames)
+    s += fmt::format("<DataSet timestep=\"{:.17g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+  s += "</Collection>\n</VTKFile>\n";
+  return s;
+}
+
+std::string energy_row(const System& s, double t_star) {
+  const Energies e = s.energies();
+  return fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count, s.time,
+                     t_star > 0.0 ? s.time / t_star : 0.0, e.total(), e.translational, e.rotational,
+                     s.counts().pair_contacts, s.counts().wall_contacts);
+}
+
+}  // namespace slagdem::io

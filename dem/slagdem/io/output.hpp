@@ -1,0 +1,39 @@
+// Run-folder outputs (the contract of DESIGN §5): energy.csv, final_state.csv, the ParaView
+// series particles.pvd + particles/*.vtp, summary.json. Files are written to a temporary name
+// and renamed into place, so a reader never sees half a file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "slagdem/case.hpp"
+#include "slagdem/system.hpp"
+
+namespace slagdem::io {
+
+namespace fs = std::filesystem;
+
+// Writes `text` to `path` through `path.tmp` + flush + rename.
+void write_file_atomic(const fs::path& path, const std::string& text);
+
+// Particle table in id order, columns id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material (%.17g).
+std::string particle_csv(const System& s);
+
+// One VTK XML PolyData file (appended raw binary) of the particles: point data id, radius,
+// material, velocity, omega.
+std::string particle_vtp(const System& s);
+
+// The ParaView collection file for the frames written so far.
+std::string particle_pvd(const std::vector<std::pair<double, std::string>>& frames);
+
+inline constexpr const char* kEnergyHeader =
+    "step,time,t_over_tstar,kinetic_energy,kinetic_energy_translational,kinetic_energy_rotational,"
+    "pair_contacts,wall_contacts";
+std::string energy_row(const System& s, double t_star);
+
+// Indices of particles in id order.
+std::vector<std::uint32_t> id_order(const Particles& p);
+
+}  // namespace slagdem::io

@@ -1,0 +1,128 @@
+#include "slagdem/neighbor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace slagdem {
+
+int CellGrid::cell_index(const Vec3& p) const {
+  int ix = static_cast<int>((p.x() - x0) / hx);
+  int iy = static_cast<int>((p.y() - y0) / hy);
+  int iz = static_cast<int>((p.z() - z0) / hz);
+  ix = std::clamp(ix, 0, nx - 1);
+  iy = std::clamp(iy, 0, ny - 1);
+  iz = std::clamp(iz, 0, nz - 1);
+  return (iz * ny + iy) * nx + ix;
+}
+
+void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_min) {
+  const double w = 2.0 * g.cylinder_radius;
+  nx = ny = std::max(1, static_cast<int>(std::floor(w / cell_min)));
+  nz = std::max(1, static_cast<int>(std::floor(g.lz() / cell_min)));
+  // a periodic direction needs at least 3 cells so that the 3 neighbouring layers are distinct;
+  // with fewer, one layer holds the whole height and the minimum image does the rest
+  if (g.periodic_z && nz < 3) nz = 1;
+  x0 = y0 = -g.cylinder_radius;
+  z0 = g.z_min;
+  hx = hy = w / nx;
+  hz = g.lz() / nz;
+  const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
+  cell_start.assign(ncell + 1, 0);
+  cell_of.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto c = static_cast<std::uint32_t>(cell_index(x[i]));
+    cell_of[i] = c;
+    ++cell_start[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  cell_items.resize(x.size());
+  std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < x.size(); ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void NeighborList::build(const Particles& p, const Geometry& g, double skin, int hist_size,
+                         const Saved& saved) {
+  history_size = hist_size;
+  const std::size_t n = p.size();
+  double rmax = 0.0;
+  for (double r : p.radius) rmax = std::max(rmax, r);
+  grid.build(p.x, g, 2.0 * rmax + skin);
+
+  offsets.assign(n + 1, 0);
+  neighbors.clear();
+  const int zr = grid.nz == 1 ? 0 : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = p.x[i];
+    const double ri = p.radius[i];
+    const std::int64_t idi = p.id[i];
+    const int c = static_cast<int>(grid.cell_of[i]);
+    const int ix = c % grid.nx, iy = (c / grid.nx) % grid.ny, iz = c / (grid.nx * grid.ny);
+    for (int dz = -zr; dz <= zr; ++dz) {
+      int jz = iz + dz;
+      if (jz < 0 || jz >= grid.nz) {
+        if (!g.periodic_z) continue;
+        jz = (jz + grid.nz) % grid.nz;
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int jy = iy + dy;
+        if (jy < 0 || jy >= grid.ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jx = ix + dx;
+          if (jx < 0 || jx >= grid.nx) continue;
+          const std::size_t cc = static_cast<std::size_t>((jz * grid.ny + jy) * grid.nx + jx);
+          for (std::uint32_t k = grid.cell_start[cc]; k < grid.cell_start[cc + 1]; ++k) {
+            const std::uint32_t j = grid.cell_items[k];
+            if (p.id[j] <= idi) continue;
+            const double ddx = xi.x() - p.x[j].x();
+            const double ddy = xi.y() - p.x[j].y();
+            const double ddz = g.wrap_dz(xi.z() - p.x[j].z());
+            const double cut = ri + p.radius[j] + skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) neighbors.push_back(j);
+          }
+        }
+      }
+    }
+    offsets[i + 1] = static_cast<std::uint32_t>(neighbors.size());
+  }
+  history.assign(neighbors.size() * static_cast<std::size_t>(history_size), 0.0);
+  restore_history(p, saved);
+  ++builds;
+}
+
+NeighborList::Saved NeighborList::save_history(const Particles& p) const {
+  Saved s;
+  if (history_size == 0 || offsets.size() != p.size() + 1) return s;
+  std::vector<std::pair<std::uint64_t, std::size_t>> items;
+  const auto h = static_cast<std::size_t>(history_size);
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const double* v = &history[k * h];
+      bool nonzero = false;
+      for (std::size_t m = 0; m < h; ++m) nonzero |= (v[m] != 0.0);
+      if (nonzero) items.emplace_back(key(p.id[i], p.id[neighbors[k]]), k);
+    }
+  std::sort(items.begin(), items.end());
+  s.keys.reserve(items.size());
+  s.values.reserve(items.size() * h);
+  for (const auto& [kk, idx] : items) {
+    s.keys.push_back(kk);
+    s.values.insert(s.values.end(), &history[idx * h], &history[idx * h] + h);
+  }
+  return s;
+}
+
+void NeighborList::restore_history(const Particles& p, const Saved& s) {
+  if (s.keys.empty() || history_size == 0) return;
+  const auto h = static_cast<std::size_t>(history_size);
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const std::uint64_t kk = key(p.id[i], p.id[neighbors[k]]);
+      const auto it = std::lower_bound(s.keys.begin(), s.keys.end(), kk);
+      if (it != s.keys.end() && *it == kk) {
+        const auto src = static_cast<std::size_t>(it - s.keys.begin()) * h;
+        std::copy_n(&s.values[src], h, &history[k * h]);
+      }
+    }
+}
+
+}  // namespace slagdem

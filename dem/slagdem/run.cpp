@@ -1,0 +1,304 @@
+#include "slagdem/run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "slagdem/insertion.hpp"
+#include "slagdem/io/case_reader.hpp"
+#include "slagdem/io/checkpoint.hpp"
+#include "slagdem/io/output.hpp"
+#include "slagdem/io/particle_file.hpp"
+#include "slagdem/system.hpp"
+
+namespace slagdem {
+
+namespace fs = std::filesystem;
+using io::InputError;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+std::int64_t steps_per_tstar(double every_tstar, double t_star, double dt) {
+  if (every_tstar <= 0.0 || t_star <= 0.0) return 0;
+  return std::max<std::int64_t>(1, std::llround(every_tstar * t_star / dt));
+}
+
+std::string frame_name(std::int64_t step) { return fmt::format("particles/frame-{:012d}.vtp", step); }
+
+class Runner {
+ public:
+  Runner(System& s, const Case& c, fs::path dir, const RunOptions& opts, std::int64_t end_step)
+      : s_(s), c_(c), d_(derive(c)), dir_(std::move(dir)), opts_(opts), end_step_(end_step) {
+    frame_steps_ = steps_per_tstar(c.output.frame_every_tstar, d_.t_star, c.time.dt);
+    ckpt_steps_ = steps_per_tstar(c.output.checkpoint_every_tstar, d_.t_star, c.time.dt);
+  }
+
+  // Writes the outputs of the current step that the schedule asks for.
+  void outputs(io::OutputSchedule& sch, bool last) {
+    const std::int64_t k = s_.step_count;
+    const double ke = s_.energies().total();
+    if (ke > sch.max_kinetic_energy) {
+      sch.max_kinetic_energy = ke;
+      sch.max_kinetic_energy_time = s_.time;
+    }
+    if (k >= sch.next_energy || last) {
+      if (k >= sch.next_energy) sch.next_energy = k + c_.output.energy_every;
+      energy_ << io::energy_row(s_, d_.t_star);
+      if (!energy_) throw std::runtime_error(fmt::format("cannot write {}/energy.csv (disk full?)", dir_.string()));
+    }
+    if ((frame_steps_ > 0 && k >= sch.next_frame) || last) {
+      if (frame_steps_ > 0 && k >= sch.next_frame) sch.next_frame = k + frame_steps_;
+      write_frame();
+    }
+    if ((ckpt_steps_ > 0 && k >= sch.next_checkpoint && k > 0) || last) {
+      if (ckpt_steps_ > 0 && k >= sch.next_checkpoint) sch.next_checkpoint = k + ckpt_steps_;
+      energy_.flush();
+      io::write_checkpoint(dir_, s_, sch);
+    }
+  }
+
+  void write_frame() {
+    const std::string name = frame_name(s_.step_count);
+    if (!frames_.empty() && frames_.back().second == name) return;
+    io::write_file_atomic(dir_ / name, io::particle_vtp(s_));
+    frames_.emplace_back(s_.time, name);
+    io::write_file_atomic(dir_ / "particles.pvd", io::particle_pvd(frames_));
+  }
+
+  int loop(io::OutputSchedule& sch) {
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    const bool tty = isatty(STDERR_FILENO);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_print = t0;
+    const std::int64_t start_step = s_.step_count;
+    const double n = static_cast<double>(s_.particles().size());
+    if (start_step == 0) outputs(sch, end_step_ == 0);
+    while (s_.step_count < end_step_) {
+      s_.step();
+      outputs(sch, s_.step_count == end_step_);
+      if (g_stop_signal != 0) {
+        energy_.flush();
+        io::write_checkpoint(dir_, s_, sch);
+        std::cerr << (tty ? "\n" : "")
+                  << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "
+                                 "slagdem restart {}\n", static_cast<int>(g_stop_signal), s_.step_count, dir_.string());
+        return 130;
+      }
+      if (!opts_.quiet && (s_.step_count & 63) == 0) {
+        const auto now = std::chrono::steady_clock::now();
+        const double since = std::chrono::duration<double>(now - last_print).count();
+        if (since >= (tty ? 1.0 : 30.0)) {
+          last_print = now;
+          progress(t0, now, start_step, n, tty);
+        }
+      }
+    }
+    wall_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    steps_done_ = s_.step_count - start_step;
+    if (!opts_.quiet) {
+      progress(t0, std::chrono::steady_clock::now(), start_step, n, tty);
+      if (tty) std::cerr << "\n";
+    }
+    return 0;
+  }
+
+  void progress(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point now,
+                std::int64_t start_step, double n, bool tty) const {
+    const double el = std::chrono::duration<double>(now - t0).count();
+    const double done = static_cast<double>(s_.step_count - start_step);
+    const double rate = el > 0.0 ? done * n / el : 0.0;
+    const double left = done > 0.0 ? el / done * static_cast<double>(end_step_ - s_.step_count) : 0.0;
+    const std::string line = fmt::format(
+        "step {}/{}  t = {:.4e} s  t/t* = {:.3f}  K = {:.4e} J  {:.3e} particle-steps/s  left {}", s_.step_count,
+        end_step_, s_.time, d_.t_star > 0 ? s_.time / d_.t_star : 0.0, s_.energies().total(), rate,
+        left >= 3600 ? fmt::format("{:.1f} h", left / 3600) : left >= 60 ? fmt::format("{:.1f} min", left / 60)
+                                                                           : fmt::format("{:.0f} s", left));
+    if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;
+    else std::cerr << line << "\n";
+  }
+
+  void open_energy(bool fresh) {
+    energy_.open(dir_ / "energy.csv", fresh ? std::ios::trunc : std::ios::app);
+    if (!energy_) throw std::runtime_error(fmt::format("cannot write {}/energy.csv", dir_.string()));
+    if (fresh) energy_ << io::kEnergyHeader << "\n";
+  }
+
+  void finish(const io::OutputSchedule& sch) {
+    energy_.close();
+    io::write_file_atomic(dir_ / "final_state.csv", io::particle_csv(s_));
+    const Energies e = s_.energies();
+    const ContactCounts& cc = s_.counts();
+    const double rate = wall_seconds_ > 0 ? static_cast<double>(steps_done_) * static_cast<double>(s_.particles().size()) / wall_seconds_ : 0.0;
+    const std::string json = fmt::format(
+        "{{\n  \"name\": \"{}\",\n  \"particles\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"time\": {:.17g},\n"
+        "  \"t_star\": {:.17g},\n  \"t_over_tstar\": {:.17g},\n  \"models\": {{\"normal\": \"{}\", \"tangential\": \"{}\", "
+        "\"rolling\": \"{}\", \"cohesion\": \"{}\"}},\n  \"steps_this_segment\": {},\n  \"wall_seconds\": {:.6g},\n"
+        "  \"particle_steps_per_second\": {:.6g},\n  \"max_kinetic_energy\": {:.17g},\n  \"max_kinetic_energy_time\": {:.17g},\n"
+        "  \"final_kinetic_energy\": {:.17g},\n  \"final_kinetic_energy_translational\": {:.17g},\n"
+        "  \"final_kinetic_energy_rotational\": {:.17g},\n  \"pair_impacts\": {},\n  \"wall_impacts\": {},\n"
+        "  \"pair_contacts\": {},\n  \"wall_contacts\": {},\n  \"neighbor_builds\": {},\n  \"particle_sorts\": {}\n}}\n",
+        c_.name, s_.particles().size(), s_.step_count, c_.time.dt, s_.time, d_.t_star,
+        d_.t_star > 0 ? s_.time / d_.t_star : 0.0, c_.models.normal, c_.models.tangential, c_.models.rolling,
+        c_.models.cohesion, steps_done_, wall_seconds_, rate, sch.max_kinetic_energy, sch.max_kinetic_energy_time,
+        e.total(), e.translational, e.rotational, cc.pair_impacts, cc.wall_impacts, cc.pair_contacts, cc.wall_contacts,
+        s_.neighbor_list().builds, s_.sorts);
+    io::write_file_atomic(dir_ / "summary.json", json);
+  }
+
+  std::vector<std::pair<double, std::string>> frames_;
+
+ private:
+  System& s_;
+  const Case& c_;
+  Derived d_;
+  fs::path dir_;
+  RunOptions opts_;
+  std::int64_t end_step_;
+  std::int64_t frame_steps_ = 0, ckpt_steps_ = 0;
+  std::ofstream energy_;
+  double wall_seconds_ = 0.0;
+  std::int64_t steps_done_ = 0;
+};
+
+void warn_time_step(const Case& c) {
+  const Derived d = derive(c);
+  if (d.dt_over_rayleigh > 0.2)
+    std::cerr << fmt::format("slagdem: warning: time.dt = {:.3g} s is {:.2f} of the Rayleigh time {:.3g} s "
+                             "(advised: at most 0.2)\n", c.time.dt, d.dt_over_rayleigh, d.rayleigh_time);
+}
+
+int report_fault(const SimulationError& e, const fs::path& dir) {
+  std::cerr << fmt::format("\nslagdem: physical fault: {}\nThe run folder {} holds the outputs up to the last "
+                           "checkpoint; `slagdem restart` continues from it (after changing the case if needed).\n",
+                           e.what(), dir.string());
+  return 3;
+}
+
+}  // namespace
+
+Particles initial_particles(const Case& c) {
+  if (c.particles.insertion.type == InsertionType::file)
+    return io::read_particle_file(c.particles.insertion.path, c);
+  return insert_random_cylinder(c);
+}
+
+int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) {
+  const fs::path dir(out_dir);
+  if (fs::exists(dir) && !opts.force && !(fs::is_directory(dir) && fs::is_empty(dir)))
+    throw InputError(fmt::format("{}: the output folder exists; choose another --out, or pass --force to replace it "
+                                 "(a finished or stopped run is continued with `slagdem restart {}`)", out_dir, out_dir));
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw InputError(fmt::format("{}: exists and is not a folder", out_dir));
+  // everything that can fail on input happens before the folder is touched
+  Particles p = initial_particles(c);
+  warn_time_step(c);
+  System s(c);
+  s.set_particles(std::move(p));
+  s.setup();
+  const Derived d = derive(c);
+
+  // a fresh folder next to the target, moved into place once it holds a valid start
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  const fs::path staging = parent / fmt::format(".{}.new-{}", dir.filename().string(), ::getpid());
+  fs::remove_all(staging, ec);
+  if (!fs::create_directories(staging / "particles", ec) || ec)
+    throw InputError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec ? ec.message() : "unknown error"));
+  try {
+    io::write_file_atomic(staging / "case.resolved.yaml", io::write_case_yaml(c));
+  } catch (const std::exception& e) {
+    fs::remove_all(staging, ec);
+    throw InputError(fmt::format("{}: cannot write the output folder: {}", out_dir, e.what()));
+  }
+  if (fs::exists(dir)) fs::remove_all(dir);
+  fs::rename(staging, dir);
+
+  if (!opts.quiet)
+    std::cerr << fmt::format("slagdem: {} — {} particles, dt = {:.3g} s, t* = {:.4g} s, {} steps -> {}\n", c.name,
+                             s.particles().size(), c.time.dt, d.t_star, d.total_steps, out_dir);
+  Runner r(s, c, dir, opts, d.total_steps);
+  r.open_energy(true);
+  io::OutputSchedule sch;
+  int status = 0;
+  try {
+    status = r.loop(sch);
+  } catch (const SimulationError& e) {
+    return report_fault(e, dir);
+  }
+  if (status != 0) return status;
+  r.finish(sch);
+  return 0;
+}
+
+int restart_run(const std::string& dir_s, const RunOptions& opts) {
+  const fs::path dir(dir_s);
+  if (!fs::is_regular_file(dir / "case.resolved.yaml"))
+    throw InputError(fmt::format("{}: not a slagdem run folder (no case.resolved.yaml)", dir_s));
+  const Case c = io::read_case((dir / "case.resolved.yaml").string());
+  std::vector<std::string> warnings;
+  const auto ck = io::find_checkpoint(dir, warnings);
+  for (const auto& w : warnings) std::cerr << "slagdem: warning: " << w << "\n";
+  if (!ck) throw InputError(fmt::format("{}: no usable checkpoint in {}/checkpoints", dir_s, dir_s));
+  System s(c);
+  io::OutputSchedule sch = io::read_checkpoint(*ck, s);
+  const Derived d = derive(c);
+  std::int64_t end = d.total_steps;
+  if (opts.steps) end = s.step_count + *opts.steps;
+  if (opts.end_tstar) {
+    if (d.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
+    end = std::llround(*opts.end_tstar * d.t_star / c.time.dt);
+  }
+  if (end < s.step_count)
+    throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s, s.step_count, end));
+
+  // drop outputs written after the checkpoint (a run stopped between checkpoints)
+  {
+    std::ifstream in(dir / "energy.csv");
+    std::string line, kept;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (header) { kept += line + "\n"; header = false; continue; }
+      const std::int64_t st = std::stoll(line.substr(0, line.find(',')));
+      if (st <= s.step_count) kept += line + "\n";
+    }
+    io::write_file_atomic(dir / "energy.csv", kept);
+  }
+  Runner r(s, c, dir, opts, end);
+  for (const auto& e : fs::directory_iterator(dir / "particles")) {
+    const std::string stem = e.path().stem().string();
+    if (stem.rfind("frame-", 0) != 0) continue;
+    const std::int64_t st = std::stoll(stem.substr(6));
+    if (st > s.step_count) fs::remove(e.path());
+    else r.frames_.emplace_back(static_cast<double>(st) * c.time.dt, frame_name(st));
+  }
+  std::sort(r.frames_.begin(), r.frames_.end());
+  r.open_energy(false);
+  if (!opts.quiet)
+    std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}\n", dir_s, ck->filename().string(),
+                             s.step_count, end);
+  int status = 0;
+  try {
+    status = r.loop(sch);
+  } catch (const SimulationError& e) {
+    return report_fault(e, dir);
+  }
+  if (status != 0) return status;
+  r.finish(sch);
+  return 0;
+}
+
+}  // namespace slagdem

@@ -1,0 +1,345 @@
+#include "slagdem/system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "slagdem/contact/model.hpp"
+
+namespace slagdem {
+
+namespace {
+
+using contact::Contact;
+using contact::ContactResult;
+
+[[noreturn]] void overlap_fault(const System& s, std::size_t i, std::int64_t other_id, double delta,
+                                double r) {
+  const Particles& p = s.particles();
+  throw SimulationError(fmt::format(
+      "excessive overlap at step {} (t = {:.9g} s): particle {} at ({:.6g}, {:.6g}, {:.6g}) m overlaps {} "
+      "by {:.4g} m = {:.3g} R (limit {} R). The contact is too stiff for the time step or the particles "
+      "hit too fast: reduce time.dt (now {:.3g} s) or check the case's forces.",
+      s.step_count, s.time, p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(),
+      other_id < 0 ? std::string(other_id == -1 ? "the cylinder wall" : "a plane wall")
+                   : fmt::format("particle {}", other_id),
+      delta, delta / r, s.config().guards.max_overlap_fraction, s.dt));
+}
+
+template <class M>
+class ForceEngineImpl final : public ForceEngine {
+ public:
+  int history_size() const override { return M::history_size; }
+
+  void compute(System& s) override {
+    Particles& p = s.particles();
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      p.f[i].setZero();
+      p.torque[i].setZero();
+    }
+    ContactCounts& cc = s.counts();
+    cc.pair_contacts = cc.wall_contacts = 0;
+    pair_loop(s, p, cc);
+    wall_loop(s, p, cc);
+    if (s.config().body_force.type == BodyForceType::swirl) {
+      for (std::size_t i = 0; i < n; ++i) p.f[i] += s.body_force(p.mass[i], p.x[i]);
+    }
+  }
+
+ private:
+  static constexpr int H = M::history_size;
+
+  static bool fresh(const double* hist) {
+    if constexpr (H >= 3) return hist[0] == 0.0 && hist[1] == 0.0 && hist[2] == 0.0;
+    else return false;
+  }
+
+  void pair_loop(System& s, Particles& p, ContactCounts& cc) {
+    const Geometry& g = s.geometry();
+    const contact::PairTable& table = s.pairs();
+    NeighborList& nl = s.neighbor_list();
+    const double dt = s.dt;
+    const double overlap_limit = s.config().guards.max_overlap_fraction;
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = p.x[i];
+      const double ri = p.radius[i];
+      const int mi = p.material[i];
+      Vec3 fi = Vec3::Zero();
+      Vec3 ti = Vec3::Zero();
+      for (std::uint32_t k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+        const std::uint32_t j = nl.neighbors[k];
+        double* hist = nl.history.data() + static_cast<std::size_t>(k) * H;
+        Vec3 d = xi - p.x[j];
+        d.z() = g.wrap_dz(d.z());
+        const double rsum = ri + p.radius[j];
+        const double r2 = d.squaredNorm();
+        if (r2 >= rsum * rsum) {
+          for (int m = 0; m < H; ++m) hist[m] = 0.0;
+          continue;
+        }
+        Contact c;
+        c.dist = std::sqrt(r2);
+        c.n = d / c.dist;
+        c.delta = rsum - c.dist;
+        c.ri = ri;
+        c.rj = p.radius[j];
+        if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
+        c.reff = ri * c.rj / rsum;
+        c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        c.cri = ri - 0.5 * c.delta;
+        c.crj = c.rj - 0.5 * c.delta;
+        c.inv_inertia_i = p.inv_inertia[i];
+        c.inv_inertia_j = p.inv_inertia[j];
+        c.vr = p.v[i] - p.v[j];
+        c.wi = p.omega[i];
+        c.wj = p.omega[j];
+        c.wall = false;
+        if (fresh(hist)) ++cc.pair_impacts;
+        ++cc.pair_contacts;
+        const ContactResult r = M::evaluate(table(mi, p.material[j]), c, hist, dt);
+        fi += r.f_i;
+        ti += r.torque_i;
+        p.f[j] -= r.f_i;
+        p.torque[j] += r.torque_j;
+      }
+      p.f[i] += fi;
+      p.torque[i] += ti;
+    }
+  }
+
+  // One particle against one wall: n points from the wall into the particle, s is the
+  // centre's distance to the wall.
+  static void wall_contact(System& s, Particles& p, std::size_t i, int wall, const Vec3& n, double dist,
+                           const contact::PairCoeffs& pc, ContactCounts& cc) {
+    double* hist = p.wall_hist(i, wall);
+    const double ri = p.radius[i];
+    if (dist >= ri) {
+      for (int m = 0; m < kWallHistorySize; ++m) hist[m] = 0.0;
+      return;
+    }
+    Contact c;
+    c.n = n;
+    c.dist = dist;
+    c.delta = ri - dist;
+    if (c.delta > s.config().guards.max_overlap_fraction * ri) overlap_fault(s, i, wall == kCylinder ? -1 : -2, c.delta, ri);
+    c.ri = ri;
+    c.rj = 0.0;
+    c.reff = ri;
+    c.meff = p.mass[i];
+    c.cri = ri - 0.5 * c.delta;
+    c.crj = 0.0;
+    c.inv_inertia_i = p.inv_inertia[i];
+    c.inv_inertia_j = 0.0;
+    c.vr = p.v[i];
+    c.wi = p.omega[i];
+    c.wj = Vec3::Zero();
+    c.wall = true;
+    if (fresh(hist)) ++cc.wall_impacts;
+    ++cc.wall_contacts;
+    const ContactResult r = M::evaluate(pc, c, hist, s.dt);
+    p.f[i] += r.f_i;
+    p.torque[i] += r.torque_i;
+  }
+
+  void wall_loop(System& s, Particles& p, ContactCounts& cc) {
+    const Geometry& g = s.geometry();
+    const int wm = s.wall_material_index;
+    const contact::PairTable& table = s.pairs();
+    for (const std::uint32_t i : s.near_cylinder) {
+      const Vec3& x = p.x[i];
+      const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+      const double dist = g.cylinder_radius - rho;
+      Vec3 n = rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0);
+      wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc);
+    }
+    for (const std::uint32_t i : s.near_zmin)
+      wall_contact(s, p, i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min, table(p.material[i], wm), cc);
+    for (const std::uint32_t i : s.near_zmax)
+      wall_contact(s, p, i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z(), table(p.material[i], wm), cc);
+  }
+};
+
+}  // namespace
+
+System::System(const Case& c) : case_(c), table_(c) {
+  geom_.cylinder_radius = c.domain.cylinder_radius;
+  geom_.z_min = c.domain.z_min;
+  geom_.z_max = c.domain.z_max;
+  geom_.periodic_z = c.domain.z_boundary == ZBoundary::periodic;
+  dt = c.time.dt;
+  wall_material_index = c.material_index(c.wall_material);
+  engine_ = contact::with_model(c.models, [](auto model) -> std::unique_ptr<ForceEngine> {
+    return std::make_unique<ForceEngineImpl<decltype(model)>>();
+  });
+}
+
+System::~System() = default;
+System::System(System&&) noexcept = default;
+System& System::operator=(System&&) noexcept = default;
+
+int System::history_size() const { return engine_->history_size(); }
+
+void System::set_particles(Particles p) {
+  const int walls = geom_.periodic_z ? 1 : 3;
+  const std::size_t n = p.size();
+  if (p.wall_history.size() != n * static_cast<std::size_t>(walls) * kWallHistorySize) {
+    p.n_walls = walls;
+    p.wall_history.assign(n * static_cast<std::size_t>(walls) * kWallHistorySize, 0.0);
+  }
+  p.f.resize(n, Vec3::Zero());
+  p.torque.resize(n, Vec3::Zero());
+  p.x_build.resize(n, Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i)
+    p.set_mass(i, case_.materials[static_cast<std::size_t>(p.material[i])].density);
+  p_ = std::move(p);
+  need_rebuild_ = true;
+}
+
+Vec3 System::body_force(double m, const Vec3& x) const {
+  const BodyForce& b = case_.body_force;
+  if (b.type != BodyForceType::swirl) return Vec3::Zero();
+  const double rho2 = x.x() * x.x() + x.y() * x.y();
+  if (rho2 >= b.cutoff_radius * b.cutoff_radius) return Vec3::Zero();
+  // F = m w^2 rho (e_rho + a e_theta) = m w^2 (x - a y, y + a x, 0)   (study eqs. 10-11)
+  const double k = m * b.omega * b.omega;
+  return Vec3(k * (x.x() - b.tangential_ratio * x.y()), k * (x.y() + b.tangential_ratio * x.x()), 0.0);
+}
+
+void System::setup() {
+  rebuild(false);
+  compute_forces();
+}
+
+void System::compute_forces() { engine_->compute(*this); }
+
+namespace {
+void find_wall_candidates(const Particles& p, const Geometry& g, double skin, std::vector<std::uint32_t>& cyl,
+                          std::vector<std::uint32_t>& zmin, std::vector<std::uint32_t>& zmax) {
+  cyl.clear();
+  zmin.clear();
+  zmax.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.x[i];
+    const double reach = g.cylinder_radius - p.radius[i] - skin;
+    if (reach <= 0.0 || x.x() * x.x() + x.y() * x.y() > reach * reach) cyl.push_back(static_cast<std::uint32_t>(i));
+    if (!g.periodic_z) {
+      if (x.z() - g.z_min < p.radius[i] + skin) zmin.push_back(static_cast<std::uint32_t>(i));
+      if (g.z_max - x.z() < p.radius[i] + skin) zmax.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+}
+}  // namespace
+
+void System::rebuild(bool allow_sort) {
+  // wrap periodic z (only here, as LIGGGHTS does at re-neighbouring)
+  if (geom_.periodic_z) {
+    const double l = geom_.lz();
+    for (Vec3& x : p_.x) {
+      if (x.z() < geom_.z_min) x.z() += l;
+      else if (x.z() >= geom_.z_max) x.z() -= l;
+    }
+  }
+  NeighborList::Saved saved = nl_.save_history(p_);
+  const int sort_every = case_.neighbor.sort_every;
+  if (allow_sort && sort_every > 0 && nl_.builds > 0 && nl_.builds % sort_every == 0) {
+    // re-sort particles by cell for memory locality (a pure reordering: forces on each
+    // particle are summed in a different order, which changes round-off only)
+    double rmax = 0.0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
+    const std::vector<std::uint32_t> perm(nl_.grid.cell_items);
+    p_.permute(perm);
+    ++sorts;
+  }
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.x_build[i] = p_.x[i];
+  rebuild_from_build_positions(saved);
+}
+
+void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
+  const double skin = case_.neighbor.skin;
+  // build from x_build (equal to x except on restart, where x may have moved since)
+  std::vector<Vec3> x_now;
+  x_now.swap(p_.x);
+  p_.x = p_.x_build;
+  nl_.build(p_, geom_, skin, engine_->history_size(), history);
+  find_wall_candidates(p_, geom_, skin, near_cylinder, near_zmin, near_zmax);
+  p_.x.swap(x_now);
+  need_rebuild_ = false;
+  max_disp2_ = 0.0;
+}
+
+void System::check_build_distance_and_integrate_first_half() {
+  const double h = 0.5 * dt;
+  double maxd2 = 0.0;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    p_.x[i] += dt * p_.v[i];
+    p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+    maxd2 = std::max(maxd2, (p_.x[i] - p_.x_build[i]).squaredNorm());
+  }
+  if (!(maxd2 < 1e300)) report_nan();
+  max_disp2_ = maxd2;
+}
+
+void System::integrate_second_half() {
+  const double h = 0.5 * dt;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+  }
+}
+
+void System::report_nan() const {
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !p_.omega[i].allFinite()) {
+      throw SimulationError(fmt::format(
+          "particle {} has a non-finite position, velocity or spin at step {} (t = {:.9g} s); "
+          "last finite forces were too large: reduce time.dt (now {:.3g} s)",
+          p_.id[i], step_count, time, dt));
+    }
+  }
+  throw SimulationError(fmt::format("non-finite displacement at step {}", step_count));
+}
+
+void System::step() {
+  if (need_rebuild_) setup();
+  check_build_distance_and_integrate_first_half();
+  const double half_skin = 0.5 * case_.neighbor.skin;
+  if (max_disp2_ > half_skin * half_skin) rebuild(true);
+  ++step_count;
+  time = static_cast<double>(step_count) * dt;
+  compute_forces();
+  integrate_second_half();
+  // a particle that escaped the cylinder is a fault, not a silent loss
+  for (const std::uint32_t i : near_cylinder) {
+    const Vec3& x = p_.x[i];
+    if (x.x() * x.x() + x.y() * x.y() > geom_.cylinder_radius * geom_.cylinder_radius)
+      throw SimulationError(fmt::format(
+          "particle {} left the cylinder at step {} (t = {:.9g} s): at radius {:.6g} m > {:.6g} m. "
+          "It went through the wall within one step: reduce time.dt (now {:.3g} s)",
+          p_.id[i], step_count, time, std::hypot(x.x(), x.y()), geom_.cylinder_radius, dt));
+  }
+}
+
+Energies System::energies() const {
+  Energies e;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
+    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
+  }
+  return e;
+}
+
+Vec3 System::momentum() const {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < p_.size(); ++i) m += p_.mass[i] * p_.v[i];
+  return m;
+}
+
+}  // namespace slagdem

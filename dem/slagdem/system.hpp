@@ -1,0 +1,115 @@
+// The DEM system: particles, walls, body force, neighbour list and the time loop
+// (velocity Verlet: half kick, drift, forces, half kick).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "slagdem/case.hpp"
+#include "slagdem/contact/pair_coeffs.hpp"
+#include "slagdem/neighbor.hpp"
+#include "slagdem/particles.hpp"
+
+namespace slagdem {
+
+// A physical fault that stops a run (excessive overlap, NaN, a particle leaving the domain).
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Energies {
+  double translational = 0.0;  // sum 1/2 m v^2 [J]
+  double rotational = 0.0;     // sum 1/2 I w^2 [J]
+  double total() const { return translational + rotational; }
+};
+
+// Walls of the case. Index into Particles::wall_hist.
+enum WallIndex : int { kCylinder = 0, kZMin = 1, kZMax = 2 };
+
+struct ContactCounts {
+  std::int64_t pair_contacts = 0;   // pairs in contact at the last force evaluation
+  std::int64_t wall_contacts = 0;   // particle-wall contacts at the last force evaluation
+  std::int64_t pair_impacts = 0;    // contacts that started, cumulative
+  std::int64_t wall_impacts = 0;
+};
+
+class System;
+
+// The force computation for one model combination (see contact/model.hpp). Built once per run.
+class ForceEngine {
+ public:
+  virtual ~ForceEngine() = default;
+  virtual void compute(System& s) = 0;
+  virtual int history_size() const = 0;
+};
+
+class System {
+ public:
+  explicit System(const Case& c);
+  ~System();
+  System(System&&) noexcept;
+  System& operator=(System&&) noexcept;
+
+  // Takes the particles (positions, velocities, spins, radius, material set; mass is derived).
+  void set_particles(Particles p);
+  // Builds the neighbour list and computes the forces of the initial state.
+  void setup();
+  void step();
+  void run(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) step();
+  }
+
+  Energies energies() const;
+  Vec3 momentum() const;
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  const Case& config() const { return case_; }
+  const Geometry& geometry() const { return geom_; }
+  const contact::PairTable& pairs() const { return table_; }
+  const NeighborList& neighbor_list() const { return nl_; }
+  NeighborList& neighbor_list() { return nl_; }
+  const ContactCounts& counts() const { return counts_; }
+  ContactCounts& counts() { return counts_; }
+  int history_size() const;
+
+  std::int64_t step_count = 0;
+  double time = 0.0;        // s
+  double dt = 0.0;          // s
+  std::int64_t sorts = 0;   // particle re-sorts done
+  int wall_material_index = 0;
+
+  // Recomputes forces and torques for the current state (used by setup and tests).
+  void compute_forces();
+  // Rebuilds the neighbour list now (wraps periodic z, may re-sort particles by cell).
+  void rebuild(bool allow_sort = true);
+  // Rebuilds the list from the stored x_build positions without moving or re-sorting
+  // particles: used on restart, gives the same list as the run that wrote the checkpoint.
+  void rebuild_from_build_positions(const NeighborList::Saved& history);
+
+  // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`).
+  Vec3 body_force(double m, const Vec3& x) const;
+
+  // wall candidates: particles within reach of the cylinder (or plane) wall since the last build
+  std::vector<std::uint32_t> near_cylinder, near_zmin, near_zmax;
+
+ private:
+  friend class ForceEngineAccess;
+  void check_build_distance_and_integrate_first_half();
+  void integrate_second_half();
+  [[noreturn]] void report_nan() const;
+
+  Case case_;
+  Geometry geom_;
+  contact::PairTable table_;
+  Particles p_;
+  NeighborList nl_;
+  ContactCounts counts_;
+  std::unique_ptr<ForceEngine> engine_;
+  double max_disp2_ = 0.0;
+  bool need_rebuild_ = true;
+};
+
+}  // namespace slagdem
