@@ -227,10 +227,6 @@ def run_slagdem(args, wd):
     cmd = [os.path.abspath(args.slagdem), "run", "case.yaml", "--out", out, "--quiet", "--force"]
     t0 = time.monotonic()
     r = subprocess.run(cmd, cwd=wd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if r.returncode != 0 and "--force" in r.stdout and ("unknown" in r.stdout.lower() or "extraction" in r.stdout.lower()):
-        cmd.remove("--force")
-        shutil.rmtree(out, ignore_errors=True)
-        r = subprocess.run(cmd, cwd=wd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     dt = time.monotonic() - t0
     with open(os.path.join(wd, "slagdem.out"), "w") as f:
         f.write(" ".join(cmd) + "\n" + r.stdout)

@@ -184,26 +184,27 @@ const Range positive{0.0, inf, true, false};
 const Range non_negative{0.0, inf, false, false};
 
 // Rule: numbers are plain finite scalars within their range.
-double as_number(const Reader& r, const YAML::Node& v, const std::string& path, const Range& range) {
+// `at` positions the messages: the value, or its key when the value is empty.
+double as_number(const Reader& r, const YAML::Node& v, const YAML::Node& at, const std::string& path, const Range& range) {
   const std::string allowed = range.text().empty() ? "must be a finite number" : "must be a number" + range.text();
-  if (!v.IsScalar()) r.fail(v, path, fmt::format("expected a number, got {}", describe(v)), allowed);
+  if (!v.IsScalar()) r.fail(at, path, fmt::format("expected a number, got {}", describe(v)), allowed);
   if (is_quoted(v))
-    r.fail(v, path, fmt::format("expected a number, got the quoted string \"{}\"", show(v.Scalar())),
+    r.fail(at, path, fmt::format("expected a number, got the quoted string \"{}\"", show(v.Scalar())),
            allowed + " (write it without quotes)");
   const auto d = parse_double(v.Scalar());
-  if (!d) r.fail(v, path, fmt::format("expected a number, got '{}'", show(v.Scalar())), allowed);
-  if (!std::isfinite(*d)) r.fail(v, path, fmt::format("value '{}' is not a finite number", show(v.Scalar())), allowed);
-  if (!range.contains(*d)) r.fail(v, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
+  if (!d) r.fail(at, path, fmt::format("expected a number, got '{}'", show(v.Scalar())), allowed);
+  if (!std::isfinite(*d)) r.fail(at, path, fmt::format("value '{}' is not a finite number", show(v.Scalar())), allowed);
+  if (!range.contains(*d)) r.fail(at, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
   return *d;
 }
 
 // Rule: integers are written as integers (6050, also 1e6 or 6050.0, never 6050.5), >= lo.
 template <class T>
-T as_integer(const Reader& r, const YAML::Node& v, const std::string& path, T lo) {
+T as_integer(const Reader& r, const YAML::Node& v, const YAML::Node& at, const std::string& path, T lo) {
   const std::string allowed = fmt::format("must be an integer >= {}", lo);
-  if (!v.IsScalar()) r.fail(v, path, fmt::format("expected an integer, got {}", describe(v)), allowed);
+  if (!v.IsScalar()) r.fail(at, path, fmt::format("expected an integer, got {}", describe(v)), allowed);
   if (is_quoted(v))
-    r.fail(v, path, fmt::format("expected an integer, got the quoted string \"{}\"", show(v.Scalar())),
+    r.fail(at, path, fmt::format("expected an integer, got the quoted string \"{}\"", show(v.Scalar())),
            allowed + " (write it without quotes)");
   std::string_view s = v.Scalar();
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
@@ -212,18 +213,19 @@ T as_integer(const Reader& r, const YAML::Node& v, const std::string& path, T lo
   if (ec != std::errc() || p != s.data() + s.size() || s.empty()) {
     const auto d = parse_double(v.Scalar());
     if (!d || !std::isfinite(*d) || std::floor(*d) != *d)
-      r.fail(v, path, fmt::format("expected an integer, got '{}'", show(v.Scalar())), allowed);
-    if (*d < static_cast<double>(lo)) r.fail(v, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
+      r.fail(at, path, fmt::format("expected an integer, got '{}'", show(v.Scalar())), allowed);
+    if (*d < static_cast<double>(lo)) r.fail(at, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
     if (std::fabs(*d) > 9.007199254740992e15 || *d >= static_cast<double>(std::numeric_limits<T>::max()))
-      r.fail(v, path, fmt::format("value {} is too large", show(v.Scalar())), allowed);
+      r.fail(at, path, fmt::format("value {} is too large", show(v.Scalar())), allowed);
     out = static_cast<T>(*d);
   }
-  if (out < lo) r.fail(v, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
+  if (out < lo) r.fail(at, path, fmt::format("value {} is out of range", show(v.Scalar())), allowed);
   return out;
 }
 
-std::string as_text(const Reader& r, const YAML::Node& v, const std::string& path, std::string_view allowed) {
-  if (!v.IsScalar()) r.fail(v, path, fmt::format("expected a string, got {}", describe(v)), allowed);
+std::string as_text(const Reader& r, const YAML::Node& v, const YAML::Node& at, const std::string& path,
+                    std::string_view allowed) {
+  if (!v.IsScalar()) r.fail(at, path, fmt::format("expected a string, got {}", describe(v)), allowed);
   return v.Scalar();
 }
 
@@ -235,7 +237,7 @@ class Section {
  public:
   Section(const Reader& r, const YAML::Node* node, const YAML::Node& anchor, std::string path,
           std::string context, Keys keys)
-      : r_(r), node_(node ? *node : anchor), path_(std::move(path)), keys_(std::move(keys)) {
+      : r_(r), node_(node && !node->IsNull() ? *node : anchor), path_(std::move(path)), keys_(std::move(keys)) {
     if (!node || node->IsNull()) return;
     const std::string p = path_.empty() ? std::string("(top level)") : path_;
     if (!node->IsMap())
@@ -251,7 +253,7 @@ class Section {
         if (f.key == key)
           r.fail(k, sub(key), fmt::format("key '{}' repeated (first at {})", key, r.where(f.k, sub(key))),
                  "give each key once");
-      fields_.push_back({key, k, it->second});
+      fields_.push_back({key, k, it->second, it->second.IsNull() ? k : it->second});
     }
   }
 
@@ -264,10 +266,11 @@ class Section {
       if (f.key == key) return &f.v;
     return nullptr;
   }
-  // The value of `key` if given, else this section (for messages about a default's consequences).
+  // Where messages about `key` point: its value (its key if the value is empty), else this section.
   const YAML::Node& at(std::string_view key) const {
-    const YAML::Node* v = find(key);
-    return v ? *v : node_;
+    for (const auto& f : fields_)
+      if (f.key == key) return f.loc;
+    return node_;
   }
   [[noreturn]] void missing(std::string_view key, std::string_view allowed) const {
     r_.fail(node_, sub(key), "missing required key", allowed);
@@ -275,11 +278,11 @@ class Section {
 
   Section section(std::string_view key, Keys keys) const {
     const YAML::Node* n = find(key);
-    return Section(r_, n, n ? *n : node_, sub(key), fmt::format("in '{}'", sub(key)), std::move(keys));
+    return Section(r_, n, at(key), sub(key), fmt::format("in '{}'", sub(key)), std::move(keys));
   }
   std::optional<double> opt_number(std::string_view key, const Range& range) const {
     const YAML::Node* v = find(key);
-    return v ? std::optional(as_number(r_, *v, sub(key), range)) : std::nullopt;
+    return v ? std::optional(as_number(r_, *v, at(key), sub(key), range)) : std::nullopt;
   }
   double number(std::string_view key, double def, const Range& range) const {
     return opt_number(key, range).value_or(def);
@@ -287,12 +290,12 @@ class Section {
   double required(std::string_view key, const Range& range, std::string_view what) const {
     const YAML::Node* v = find(key);
     if (!v) missing(key, fmt::format("give {} (a number{})", what, range.text()));
-    return as_number(r_, *v, sub(key), range);
+    return as_number(r_, *v, at(key), sub(key), range);
   }
   template <class T>
   std::optional<T> opt_integer(std::string_view key, T lo) const {
     const YAML::Node* v = find(key);
-    return v ? std::optional<T>(as_integer<T>(r_, *v, sub(key), lo)) : std::nullopt;
+    return v ? std::optional<T>(as_integer<T>(r_, *v, at(key), sub(key), lo)) : std::nullopt;
   }
   template <class T>
   T integer(std::string_view key, T def, T lo) const {
@@ -300,7 +303,7 @@ class Section {
   }
   std::string text(std::string_view key, std::string def, std::string_view allowed) const {
     const YAML::Node* v = find(key);
-    return v ? as_text(r_, *v, sub(key), allowed) : def;
+    return v ? as_text(r_, *v, at(key), sub(key), allowed) : def;
   }
   // Rule: a model or enum name is one of `choices` (listed in the message).
   template <class C>
@@ -308,7 +311,7 @@ class Section {
     const YAML::Node* v = find(key);
     if (!v) return def;
     const std::string allowed = "valid: " + join(choices);
-    const std::string s = as_text(r_, *v, sub(key), allowed);
+    const std::string s = as_text(r_, *v, at(key), sub(key), allowed);
     if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
       const Keys names(choices.begin(), choices.end());
       r_.fail(*v, sub(key), fmt::format("unknown value '{}'", s), suggestion(s, names) + allowed);
@@ -319,7 +322,7 @@ class Section {
  private:
   struct Field {
     std::string key;
-    YAML::Node k, v;
+    YAML::Node k, v, loc;  // loc: v, or k when v is empty (an empty value's mark is the next token)
   };
   const Reader& r_;
   YAML::Node node_;
@@ -418,7 +421,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   c.particles.count = ps.integer<std::int64_t>("count", I.type == InsertionType::file ? -1 : c.particles.count, 1);
   const YAML::Node* rad = ps.find("radius");
   if (!rad) ps.missing("radius", "give the particle radius in m (a number > 0)");
-  c.particles.radius = as_number(r, *rad, ps.sub("radius"), positive);
+  c.particles.radius = as_number(r, *rad, ps.at("radius"), ps.sub("radius"), positive);
   const double R = c.particles.radius;
   c.particles.material = ps.text("material", c.particles.material, mats_list);
   check_material(ps, "material", c.particles.material);
@@ -456,7 +459,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
                     {"pair", "restitution", "friction", "rolling_friction", "cohesion_energy_density"});
     const YAML::Node* pn = s.find("pair");
     if (!pn) s.missing("pair", "each entry names its two materials, e.g. pair: particle-wall; " + mats_list);
-    const std::string pair = as_text(r, *pn, s.sub("pair"), "a pair name A-B; " + mats_list);
+    const std::string pair = as_text(r, *pn, s.at("pair"), s.sub("pair"), "a pair name A-B; " + mats_list);
     const auto ab = split_pair(pair);
     if (!ab)
       r.fail(*pn, s.sub("pair"), fmt::format("pair '{}' is not of the form A-B", pair),

@@ -34,7 +34,7 @@
 //   particles.insertion.radius        m                 0.005              > 0; random_cylinder:
 //                                                                          radius + R_p <= cylinder_radius
 //   particles.insertion.seed          -                 1                  integer >= 0
-//   particles.insertion.max_attempts_per_particle  -    1000               integer >= 1
+//   particles.insertion.max_attempts_per_particle  -    1000000            integer >= 1
 //   particles.insertion.path          path              "" (required for type file; the file must exist)
 //       relative to the case file's folder; stored as an absolute, normalised path
 //   wall_material                     material name     wall               a defined material

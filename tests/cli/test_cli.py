@@ -1,0 +1,271 @@
+"""Tests of the `slagdem` command: bad input, `check`, short runs of the shipped cases, restart.
+
+Run by CTest as: /usr/bin/python3 -m unittest test_cli.<Class> with SLAGDEM (the binary) and
+SLAGDEM_SOURCE (the source tree) in the environment.
+"""
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+SLAGDEM = os.environ.get("SLAGDEM", "build/dem/slagdem")
+SRC = os.environ.get("SLAGDEM_SOURCE", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+PY = "/usr/bin/python3"
+REGIMES = ["nsp-nsw", "nsp-sw", "sp-nsw", "sp-sw"]
+ENERGY_COLUMNS = ["step", "time", "t_over_tstar", "kinetic_energy"]
+STATE_COLUMNS = "id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material".split(",")
+
+
+def slagdem(*args, check=False):
+    r = subprocess.run([SLAGDEM, *args], capture_output=True, text=True, timeout=600)
+    if check and r.returncode != 0:
+        raise AssertionError(f"slagdem {' '.join(args)} failed ({r.returncode}):\n{r.stderr}")
+    return r
+
+
+def case_path(regime, variant="slice"):
+    return os.path.join(SRC, "cases", "body-force", regime, f"{variant}.yaml")
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+BASE_CASE = open(case_path("nsp-nsw")).read()
+
+
+class BadInput(unittest.TestCase):
+    """Every malformed input gives exit 2, a message naming file, line and key, and writes nothing."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="slagdem-cli-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def expect_error(self, text, patterns, extra=(), name="bad.yaml"):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        out = os.path.join(self.tmp, "out")
+        r = slagdem("run", path, "--out", out, "--quiet", *extra)
+        self.assertEqual(r.returncode, 2, f"expected exit 2, got {r.returncode}: {r.stderr}")
+        for p in patterns:
+            self.assertRegex(r.stderr, p)
+        self.assertFalse(os.path.exists(out), "a run folder was written for bad input")
+        self.assertEqual(sorted(os.listdir(self.tmp)), sorted(os.listdir(self.tmp)))
+        leftovers = [e for e in os.listdir(self.tmp) if e not in (name, "start.csv")]
+        self.assertEqual(leftovers, [], f"files left behind: {leftovers}")
+        return r
+
+    def replaced(self, old, new):
+        self.assertIn(old, BASE_CASE)
+        return BASE_CASE.replace(old, new, 1)
+
+    def line_of(self, text, needle):
+        for k, line in enumerate(text.splitlines(), 1):
+            if needle in line:
+                return k
+        raise AssertionError(needle)
+
+    def test_yaml_syntax(self):
+        self.expect_error(self.replaced("z_boundary: periodic", "z_boundary: [periodic"), [r"bad\.yaml:\d+"])
+
+    def test_unknown_key_suggests_nearest(self):
+        t = self.replaced("restitution: 0.9, friction: 0.3, rolling_friction: 0.3",
+                          "restitutoin: 0.9, friction: 0.3, rolling_friction: 0.3")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'restitutoin')}:", r"restitutoin", r"did you mean 'restitution'"])
+
+    def test_wrong_type(self):
+        t = self.replaced("count: 6050", "count: many")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'count: many')}:", r"particles\.count"])
+
+    def test_negative_radius(self):
+        t = self.replaced("radius: 1.0e-4", "radius: -1.0e-4")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'radius: -1.0e-4')}:", r"particles\.radius", r"> 0"])
+
+    def test_restitution_out_of_range(self):
+        t = self.replaced("restitution: 0.9, friction: 0.3, rolling_friction: 0.3",
+                          "restitution: 1.5, friction: 0.3, rolling_friction: 0.3")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'restitution: 1.5')}:", r"restitution", r"\(0, 1\]"])
+
+    def test_negative_friction(self):
+        t = self.replaced("friction: 0.3, rolling_friction: 0.0", "friction: -0.3, rolling_friction: 0.0")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'friction: -0.3')}:", r"friction", r">= 0"])
+
+    def test_cutoff_beyond_cylinder(self):
+        t = self.replaced("cutoff_radius: 0.019", "cutoff_radius: 0.02")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'cutoff_radius: 0.02')}:", r"cutoff_radius", r"cylinder_radius"])
+
+    def test_missing_material(self):
+        t = self.replaced("  wall:     {density: 1100", "  slag:     {density: 1100")
+        self.expect_error(t, [r"bad\.yaml:\d+", r"wall"])
+
+    def test_repeated_pair(self):
+        t = self.replaced("  - {pair: particle-wall,", "  - {pair: particle-particle, restitution: 0.5, friction: 0.1}\n  - {pair: particle-wall,")
+        self.expect_error(t, [rf"bad\.yaml:\d+", r"particle-particle", r"(repeat|twice|more than once|duplicate)"])
+
+    def test_missing_pair(self):
+        t = re.sub(r"\n  - \{pair: particle-wall,[^\n]*", "", BASE_CASE)
+        self.expect_error(t, [r"bad\.yaml", r"particle-wall"])
+
+    def test_unknown_model_lists_choices(self):
+        t = self.replaced("rolling: cdt", "rolling: cdtt")
+        self.expect_error(t, [rf"bad\.yaml:{self.line_of(t, 'rolling: cdtt')}:", r"models\.rolling", r"epsd2"])
+
+    def test_bad_override(self):
+        self.expect_error(BASE_CASE, [r"--set", r"time\.dtt"], extra=("--set", "time.dtt=1e-9"))
+
+    def test_impossible_insertion(self):
+        t = self.replaced("count: 6050", "count: 60000")
+        self.expect_error(t, [r"only \d+ of the 60000 particles fit"], extra=("--set", "particles.insertion.max_attempts_per_particle=2000"))
+
+    def particle_file_case(self, rows):
+        with open(os.path.join(self.tmp, "start.csv"), "w") as f:
+            f.write("id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n" + "".join(r + "\n" for r in rows))
+        return re.sub(r"  count: 6050\n", "", BASE_CASE).replace(
+            "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
+            "    type: file\n    path: start.csv\n")
+
+    def test_particle_file_bad_row(self):
+        t = self.particle_file_case(["1,0.001,0,0.0005,0,0,0,0,0,0,1e-4,particle",
+                                     "2,0.003,zero,0.0005,0,0,0,0,0,0,1e-4,particle"])
+        self.expect_error(t, [r"start\.csv:3:3:", r"'y'", r"not a number"])
+
+    def test_particle_file_nan(self):
+        t = self.particle_file_case(["1,0.001,0,0.0005,nan,0,0,0,0,0,1e-4,particle"])
+        self.expect_error(t, [r"start\.csv:2:5:", r"finite"])
+
+    def test_particle_file_outside(self):
+        t = self.particle_file_case(["1,0.01995,0,0.0005,0,0,0,0,0,0,1e-4,particle"])
+        self.expect_error(t, [r"start\.csv:2:", r"not inside the cylinder"])
+
+    def test_existing_output_not_overwritten(self):
+        out = os.path.join(self.tmp, "out")
+        os.makedirs(out)
+        with open(os.path.join(out, "keep.txt"), "w") as f:
+            f.write("precious")
+        r = slagdem("run", case_path("nsp-nsw"), "--out", out, "--quiet", "--set", "time.steps=10")
+        self.assertEqual(r.returncode, 2)
+        self.assertRegex(r.stderr, r"exists.*--force")
+        self.assertEqual(os.listdir(out), ["keep.txt"])
+
+
+class Check(unittest.TestCase):
+    def test_every_shipped_case(self):
+        for regime in REGIMES:
+            for variant in ("slice", "full"):
+                r = slagdem("check", case_path(regime, variant), check=True)
+                # derived numbers of the study's setup: t* = 2.0e-4 s (DESIGN §3)
+                m = re.search(r"t\* = sqrt\(l\*/a\*\)\s+([0-9.eE+-]+) s", r.stdout)
+                self.assertIsNotNone(m, r.stdout)
+                self.assertAlmostEqual(float(m.group(1)) / 2.0e-4, 1.0, delta=0.005)
+                self.assertIn(f"name: {regime}-{variant}", r.stdout)
+
+
+class SliceRuns(unittest.TestCase):
+    """Each slice case for 2,000 steps: every output of the contract, readable by VTK."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="slagdem-runs-")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def test_slices_2000_steps(self):
+        for regime in REGIMES:
+            with self.subTest(regime=regime):
+                out = os.path.join(self.tmp, regime)
+                slagdem("run", case_path(regime), "--out", out, "--quiet", "--set", "time.steps=2000",
+                        "--set", "output.energy_every=100", check=True)
+                for f in ("case.resolved.yaml", "energy.csv", "particles.pvd", "final_state.csv", "summary.json"):
+                    self.assertTrue(os.path.isfile(os.path.join(out, f)), f)
+                head, rows = read_csv(os.path.join(out, "energy.csv"))
+                self.assertEqual(head[:4], ENERGY_COLUMNS)
+                self.assertEqual([int(r[0]) for r in rows], list(range(0, 2001, 100)))
+                head, rows = read_csv(os.path.join(out, "final_state.csv"))
+                self.assertEqual(head, STATE_COLUMNS)
+                self.assertEqual([int(r[0]) for r in rows], list(range(1, 6051)))
+                self.assertTrue(all(r[11] == "particle" for r in rows))
+                s = json.load(open(os.path.join(out, "summary.json")))
+                self.assertEqual((s["particles"], s["steps"], s["dt"]), (6050, 2000, 1e-8))
+                self.assertGreater(s["particle_steps_per_second"], 0)
+                self.assertTrue(os.listdir(os.path.join(out, "checkpoints")))
+                # the resolved case reads back and is valid
+                slagdem("check", os.path.join(out, "case.resolved.yaml"), check=True)
+                r = subprocess.run([PY, os.path.join(SRC, "tools", "plots", "check_vtk.py"),
+                                    os.path.join(out, "particles.pvd"), "--expect-count", "6050"],
+                                   capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+
+class Restart(unittest.TestCase):
+    """N steps in one go and N/2 + restart N/2 give the same files, bit for bit."""
+
+    def test_restart_continues_exactly(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-restart-")
+        try:
+            # particles on rings next to the wall with random velocities and spins, so that wall and
+            # pair contacts (and their histories), neighbour rebuilds and particle re-sorting are all
+            # in play across the restart
+            write_wall_state(os.path.join(tmp, "start.csv"))
+            text = re.sub(r"  count: 6050\n", "", open(case_path("sp-sw")).read()).replace(
+                "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
+                "    type: file\n    path: start.csv\n")
+            case = os.path.join(tmp, "case.yaml")
+            with open(case, "w") as f:
+                f.write(text)
+            common = ["--quiet", "--set", "output.energy_every=50", "--set", "neighbor.sort_every=2"]
+            a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
+            slagdem("run", case, "--out", a, "--set", "time.steps=3000", *common, check=True)
+            slagdem("run", case, "--out", b, "--set", "time.steps=1500", *common, check=True)
+            slagdem("restart", b, "--steps", "1500", "--quiet", check=True)
+            for f in ("final_state.csv", "energy.csv"):
+                with open(os.path.join(a, f)) as fa, open(os.path.join(b, f)) as fb:
+                    self.assertEqual(fa.read(), fb.read(), f)
+            head, rows = read_csv(os.path.join(b, "energy.csv"))
+            steps = [int(r[0]) for r in rows]
+            self.assertEqual(steps, list(range(0, 3001, 50)))  # no gap, no repeated row
+            with open(os.path.join(a, "summary.json")) as f:
+                sa = json.load(f)
+            self.assertGreater(sa["wall_impacts"], 100, "the restart test must have wall contacts in play")
+            self.assertGreater(sa["pair_impacts"], 100, "the restart test must have pair contacts in play")
+            self.assertGreater(sa["particle_sorts"], 0)
+        finally:
+            shutil.rmtree(tmp)
+
+
+def write_wall_state(path, seed=7):
+    """Particles of radius 1e-4 m on rings near the wall (non-overlapping), random velocities
+    of ~2 m/s with an outward part, random spins of ~1e3 rad/s."""
+    import math
+    import random
+    rng = random.Random(seed)
+    rows, pid = [], 1
+    for ring in range(4):
+        rho = 0.01989 - ring * 0.00024
+        n = int(2 * math.pi * rho / 0.00024)
+        for k in range(n):
+            for z in (0.00015, 0.00048, 0.00081):
+                phi = 2 * math.pi * (k + 0.5 * (ring % 2)) / n
+                x, y = rho * math.cos(phi), rho * math.sin(phi)
+                vr, vt, vz = rng.uniform(0.5, 2.0), rng.uniform(-2, 2), rng.uniform(-1, 1)
+                vx = vr * math.cos(phi) - vt * math.sin(phi)
+                vy = vr * math.sin(phi) + vt * math.cos(phi)
+                w = [rng.uniform(-1e3, 1e3) for _ in range(3)]
+                rows.append(f"{pid},{x!r},{y!r},{z!r},{vx!r},{vy!r},{vz!r},{w[0]!r},{w[1]!r},{w[2]!r},0.0001,particle")
+                pid += 1
+    with open(path, "w") as f:
+        f.write("id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n" + "\n".join(rows) + "\n")
+
+
+if __name__ == "__main__":
+    unittest.main()
