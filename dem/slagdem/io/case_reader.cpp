@@ -371,7 +371,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   const YAML::Node* mats = top.find("materials");
   if (!mats) top.missing("materials", "give " + mats_allowed);
   if (!mats->IsMap() || mats->size() == 0)
-    r.fail(*mats, "materials", fmt::format("expected {}, got {}", mats_allowed, mats->IsMap() ? "an empty map" : describe(*mats)),
+    r.fail(top.at("materials"), "materials", fmt::format("expected {}, got {}", mats_allowed, mats->IsMap() ? "an empty map" : describe(*mats)),
            "define at least one material");
   for (auto it = mats->begin(); it != mats->end(); ++it) {
     const YAML::Node k = it->first, v = it->second;
@@ -445,7 +445,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   const YAML::Node* ints = top.find("interactions");
   if (!ints) top.missing("interactions", fmt::format("give a list of entries {{{}}}", int_keys_text));
   if (!ints->IsSequence())
-    r.fail(*ints, "interactions", fmt::format("expected a list of pair entries, got {}", describe(*ints)),
+    r.fail(top.at("interactions"), "interactions", fmt::format("expected a list of pair entries, got {}", describe(*ints)),
            fmt::format("write one '- {{{}}}' line per pair", int_keys_text));
   std::vector<std::pair<YAML::Node, std::string>> pair_nodes;  // for the repeated-pair message
   std::size_t index = 0;
@@ -490,7 +490,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
       return (in.material_a == a && in.material_b == b) || (in.material_a == b && in.material_b == a);
     });
     if (!found)
-      r.fail(*ints, "interactions", fmt::format("missing pair {}-{}", a, b),
+      r.fail(top.at("interactions"), "interactions", fmt::format("missing pair {}-{}", a, b),
              fmt::format("every pair of materials in use must appear exactly once: {}-{} (particles) and {}-{} "
                          "(particles.material with wall_material)", pm, pm, pm, wm));
   }
