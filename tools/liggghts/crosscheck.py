@@ -71,6 +71,9 @@ def parse_args(argv=None):
     p.add_argument("--near-wall-width", type=float, default=6.0e-5, help="width of that band [m] (default 6e-5)")
     p.add_argument("--rolling", choices=("cdt", "epsd2"), default="cdt",
                    help="rolling-friction model of the wall contact (default cdt)")
+    p.add_argument("--rebuild-every-step", action="store_true",
+                   help="LIGGGHTS rebuilds its neighbour list every step (diagnosis: then a pair that separates "
+                        "and touches again starts from zero shear, as in slagdem)")
     p.add_argument("--no-body-force", action="store_true", help="switch the swirl body force off in both codes")
     p.add_argument("--liggghts", default=shutil.which("liggghts") or "/usr/bin/liggghts", help="LIGGGHTS binary")
     p.add_argument("--no-count", action="store_true", help="do not dump LIGGGHTS contacts for collision counts")
@@ -140,7 +143,7 @@ def run_liggghts(args, wd, coeff, count=True):
         "MURPP": repr(pp[2]), "MURPW": repr(pw[2]), "COHPP": repr(COHESION), "COHPW": repr(COHESION),
         "ROLLW": args.rolling, "ROLLPP": "off", "RCYL": repr(CYL_RADIUS),
         "BF": "0" if args.no_body_force else "1", "OM2": repr(OMEGA * OMEGA), "A": repr(TANGENTIAL_RATIO),
-        "RCUT": repr(CUTOFF), "SKIN": repr(SKIN), "COUNT": "1" if (count and not args.no_count) else "0", "DUMPDIR": ".",
+        "RCUT": repr(CUTOFF), "SKIN": repr(SKIN), "REBUILD": "1" if args.rebuild_every_step else "0", "COUNT": "1" if (count and not args.no_count) else "0", "DUMPDIR": ".",
     }
     shutil.copy(DECK, os.path.join(wd, "in.slagdem-crosscheck"))
     cmd = [args.liggghts, "-in", "in.slagdem-crosscheck", "-log", "log.liggghts", "-screen", "none", "-nocite"]
@@ -352,6 +355,8 @@ def main(argv=None):
     steps, res = compare(lig, sla, args.tol, args.show, other)
     only_l = sorted(set(lig) - set(sla))
     only_s = sorted(set(sla) - set(lig))
+    if args.rebuild_every_step:
+        other += " (LIGGGHTS rebuilding its neighbour list every step)"
     print("\nLIGGGHTS vs %s, regime %s (%s rolling, body force %s): %d rows compared, steps %s..%s every %d; tol %.1e"
           % (other, args.regime, args.rolling, "off" if args.no_body_force else "on", len(steps),
              steps[0] if steps else "-", steps[-1] if steps else "-", args.thermo, args.tol))
