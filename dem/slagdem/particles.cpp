@@ -25,6 +25,7 @@ void Particles::permute(const std::vector<std::uint32_t>& perm) {
     apply(radius, perm, s); apply(mass, perm, s); apply(inv_mass, perm, s); apply(inv_inertia, perm, s);
   }
   { std::vector<int> s; apply(material, perm, s); }
+  { std::vector<std::uint8_t> s; apply(touched_wall, perm, s); }
   const std::size_t w = static_cast<std::size_t>(n_walls) * kWallHistorySize;
   if (w > 0) {
     std::vector<double> s(wall_history.size());

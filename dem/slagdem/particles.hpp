@@ -25,6 +25,7 @@ struct Particles {
   std::vector<double> inv_inertia;  // 1 / (0.4 m R^2) [1/(kg m^2)]
   std::vector<int> material;      // index into the case's materials
   std::vector<Vec3> x_build;      // position at the last neighbour-list build [m]
+  std::vector<std::uint8_t> touched_wall;  // 1 once the particle has touched a wall
   // wall contact histories: kWallHistorySize doubles per particle per wall
   std::vector<double> wall_history;
   int n_walls = 0;
@@ -45,6 +46,7 @@ struct Particles {
     inv_inertia.resize(n, 0.0);
     material.resize(n, 0);
     x_build.resize(n, Vec3::Zero());
+    touched_wall.resize(n, 0);
     wall_history.assign(n * static_cast<std::size_t>(walls) * kWallHistorySize, 0.0);
   }
 

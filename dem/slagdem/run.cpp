@@ -65,6 +65,7 @@ class Runner {
     if ((ckpt_steps_ > 0 && k >= sch.next_checkpoint && k > 0) || last) {
       if (ckpt_steps_ > 0 && k >= sch.next_checkpoint) sch.next_checkpoint = k + ckpt_steps_;
       energy_.flush();
+      io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
       io::write_checkpoint(dir_, s_, sch);
     }
   }
@@ -91,6 +92,7 @@ class Runner {
       outputs(sch, s_.step_count == end_step_);
       if (g_stop_signal != 0) {
         energy_.flush();
+        io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
         io::write_checkpoint(dir_, s_, sch);
         std::cerr << (tty ? "\n" : "")
                   << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "

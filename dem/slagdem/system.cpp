@@ -140,6 +140,11 @@ class ForceEngineImpl final : public ForceEngine {
     c.wall = true;
     if (fresh(hist)) ++cc.wall_impacts;
     ++cc.wall_contacts;
+    if (!p.touched_wall[i]) {
+      p.touched_wall[i] = 1;
+      const double vn = -p.v[i].dot(n);
+      s.impacts.push_back({p.id[i], s.step_count, s.time, p.x[i], vn, (p.v[i] + vn * n).norm(), wall});
+    }
     const ContactResult r = M::evaluate(pc, c, hist, s.dt);
     p.f[i] += r.f_i;
     p.torque[i] += r.torque_i;
@@ -193,6 +198,7 @@ void System::set_particles(Particles p) {
   p.f.resize(n, Vec3::Zero());
   p.torque.resize(n, Vec3::Zero());
   p.x_build.resize(n, Vec3::Zero());
+  p.touched_wall.resize(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     p.set_mass(i, case_.materials[static_cast<std::size_t>(p.material[i])].density);
   p_ = std::move(p);

@@ -36,6 +36,17 @@ struct ContactCounts {
   std::int64_t wall_impacts = 0;
 };
 
+// A particle's first contact with a wall, recorded during the run.
+struct WallImpact {
+  std::int64_t id = 0;
+  std::int64_t step = 0;
+  double time = 0.0;            // s
+  Vec3 x = Vec3::Zero();        // position [m]
+  double normal_speed = 0.0;    // towards the wall [m/s]
+  double tangential_speed = 0.0;  // along the wall [m/s]
+  int wall = 0;                 // WallIndex
+};
+
 class System;
 
 // The force computation for one model combination (see contact/model.hpp). Built once per run.
@@ -91,6 +102,8 @@ class System {
 
   // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`).
   Vec3 body_force(double m, const Vec3& x) const;
+
+  std::vector<WallImpact> impacts;  // first wall contacts, in the order they happened
 
   // wall candidates: particles within reach of the cylinder (or plane) wall since the last build
   std::vector<std::uint32_t> near_cylinder, near_zmin, near_zmax;

@@ -186,7 +186,7 @@ class SliceRuns(unittest.TestCase):
                 out = os.path.join(self.tmp, regime)
                 slagdem("run", case_path(regime), "--out", out, "--quiet", "--set", "time.steps=2000",
                         "--set", "output.energy_every=100", check=True)
-                for f in ("case.resolved.yaml", "energy.csv", "particles.pvd", "final_state.csv", "summary.json"):
+                for f in ("case.resolved.yaml", "energy.csv", "particles.pvd", "final_state.csv", "summary.json", "wall_impacts.csv"):
                     self.assertTrue(os.path.isfile(os.path.join(out, f)), f)
                 head, rows = read_csv(os.path.join(out, "energy.csv"))
                 self.assertEqual(head[:4], ENERGY_COLUMNS)
@@ -228,7 +228,7 @@ class Restart(unittest.TestCase):
             slagdem("run", case, "--out", a, "--set", "time.steps=3000", *common, check=True)
             slagdem("run", case, "--out", b, "--set", "time.steps=1500", *common, check=True)
             slagdem("restart", b, "--steps", "1500", "--quiet", check=True)
-            for f in ("final_state.csv", "energy.csv"):
+            for f in ("final_state.csv", "energy.csv", "wall_impacts.csv"):
                 with open(os.path.join(a, f)) as fa, open(os.path.join(b, f)) as fb:
                     self.assertEqual(fa.read(), fb.read(), f)
             head, rows = read_csv(os.path.join(b, "energy.csv"))

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'S', 'L', 'G', 'D', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -144,6 +144,8 @@ fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSche
   w.put_vec(p.radius);
   w.put_vec(p.material);
   w.put_vec(p.x_build);
+  w.put_vec(p.touched_wall);
+  w.put_vec(s.impacts);
   w.put<std::int32_t>(p.n_walls);
   w.put_vec(p.wall_history);
   const NeighborList::Saved h = s.neighbor_list().save_history(p);
@@ -207,6 +209,9 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   r.get_vec(p.radius, n);
   r.get_vec(p.material, n);
   r.get_vec(p.x_build, n);
+  r.get_vec(p.touched_wall, n);
+  std::vector<WallImpact> impacts;
+  r.get_vec(impacts);
   p.n_walls = r.get<std::int32_t>();
   r.get_vec(p.wall_history, n * static_cast<std::size_t>(p.n_walls) * kWallHistorySize);
   NeighborList::Saved h;
@@ -223,6 +228,7 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   s.rebuild_from_build_positions(h);
   s.neighbor_list().builds = builds;  // after the rebuild, which counts itself
   s.counts() = counts;
+  s.impacts = std::move(impacts);
   return sched;
 }
 

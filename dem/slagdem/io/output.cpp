@@ -1,6 +1,7 @@
 #include "slagdem/io/output.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <numeric>
@@ -29,6 +30,19 @@ std::vector<std::uint32_t> id_order(const Particles& p) {
   std::iota(idx.begin(), idx.end(), 0u);
   std::sort(idx.begin(), idx.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   return idx;
+}
+
+std::string wall_impacts_csv(const System& s) {
+  static constexpr const char* walls[] = {"cylinder", "z_min", "z_max"};
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall\n");
+  for (const WallImpact& m : s.impacts) {
+    fmt::format_to(std::back_inserter(b), "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", m.id,
+                   m.step, m.time, m.x.x(), m.x.y(), m.x.z(), m.normal_speed, m.tangential_speed,
+                   std::hypot(m.normal_speed, m.tangential_speed),
+                   std::atan2(m.normal_speed, m.tangential_speed) * 180.0 / pi, walls[m.wall]);
+  }
+  return fmt::to_string(b);
 }
 
 std::string particle_csv(const System& s) {

@@ -33,6 +33,11 @@ inline constexpr const char* kEnergyHeader =
     "pair_contacts,wall_contacts";
 std::string energy_row(const System& s, double t_star);
 
+// First wall contact of each particle that touched a wall, in time order:
+// id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall
+// (angle from the wall plane: 90 = head-on; wall: cylinder, z_min or z_max).
+std::string wall_impacts_csv(const System& s);
+
 // Indices of particles in id order.
 std::vector<std::uint32_t> id_order(const Particles& p);
 

@@ -1,0 +1,177 @@
+// Random insertion in a cylinder (insert_random_cylinder): exact count, no overlap (periodic
+// minimum image in z), inside R_ins, reproducible from the seed, the study's 60,500 particles, and
+// the error that says how many fit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "slagdem/insertion.hpp"
+#include "test_support.hpp"
+
+namespace slagdem {
+namespace {
+
+using namespace slagdem::test;
+
+Case insertion_case(std::int64_t n, double r_ins, double z_max, std::uint64_t seed, ZBoundary zb = ZBoundary::periodic) {
+  Case c = make_case(Coeffs{}, Coeffs{});
+  c.domain.cylinder_radius = 0.02;
+  c.domain.z_min = 0.0;
+  c.domain.z_max = z_max;
+  c.domain.z_boundary = zb;
+  c.particles.count = n;
+  c.particles.radius = kRadius;
+  c.particles.insertion.radius = r_ins;
+  c.particles.insertion.seed = seed;
+  return c;
+}
+
+// Smallest centre distance over all pairs relative to r_i + r_j, by a sweep along x (exact: every
+// pair closer than 2 r_max in x is examined), with the periodic minimum image in z.
+double min_gap_ratio(const Particles& p, const Case& c, std::size_t* pairs_examined = nullptr) {
+  const std::size_t n = p.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a].x() < p.x[b].x(); });
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  double worst = 1e300;
+  std::size_t examined = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t i = order[a];
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const std::size_t j = order[b];
+      if (p.x[j].x() - p.x[i].x() >= 2.0 * rmax) break;
+      ++examined;
+      worst = std::min(worst, min_image(p.x[i], p.x[j], c).norm() / (p.radius[i] + p.radius[j]));
+    }
+  }
+  if (pairs_examined) *pairs_examined = examined;
+  return worst;
+}
+
+void check_inserted(const Particles& p, const Case& c) {
+  const std::size_t n = static_cast<std::size_t>(c.particles.count);
+  ASSERT_EQ(p.size(), n);
+  const double r_ins = c.particles.insertion.radius;
+  const bool periodic = c.domain.z_boundary == ZBoundary::periodic;
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(p.id[i], static_cast<std::int64_t>(i + 1));
+    ASSERT_EQ(p.radius[i], c.particles.radius);
+    ASSERT_EQ(p.material[i], c.material_index(c.particles.material));
+    ASSERT_EQ(p.v[i], Vec3::Zero());
+    ASSERT_EQ(p.omega[i], Vec3::Zero());
+    // wholly inside the insertion cylinder
+    ASSERT_LE(std::hypot(p.x[i].x(), p.x[i].y()) + p.radius[i], r_ins * (1 + 1e-14)) << i;
+    if (periodic) {
+      ASSERT_GE(p.x[i].z(), c.domain.z_min);
+      ASSERT_LT(p.x[i].z(), c.domain.z_max);
+    } else {
+      ASSERT_GE(p.x[i].z(), c.domain.z_min + p.radius[i]);
+      ASSERT_LE(p.x[i].z(), c.domain.z_max - p.radius[i]);
+    }
+  }
+  EXPECT_GE(min_gap_ratio(p, c), 1.0);
+}
+
+TEST(Insertion, ExactCountNoOverlapInsideCylinder) {
+  for (const ZBoundary zb : {ZBoundary::periodic, ZBoundary::walls}) {
+    const Case c = insertion_case(2500, 0.004, 0.001, 42, zb);  // solid fraction 0.21 (0.26 of the centres' slab with walls)
+    const Particles p = insert_random_cylinder(c);
+    check_inserted(p, c);
+    // the periodic case really uses the boundary: some pairs are close across it
+    if (zb == ZBoundary::periodic) {
+      int across = 0;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+          const Vec3 d = p.x[i] - p.x[j];
+          if (std::fabs(d.z()) > 0.0005 && min_image(p.x[i], p.x[j], c).norm() < 2.2 * kRadius) ++across;
+        }
+      EXPECT_GT(across, 10);
+    }
+  }
+}
+
+TEST(Insertion, UniformInTheCylinder) {
+  const Case c = insertion_case(4000, 0.02, 0.002, 5);
+  const Particles p = insert_random_cylinder(c);
+  check_inserted(p, c);
+  // uniform in the disc of centres (radius R_ins - R): half of them inside radius (R_ins - R)/sqrt(2);
+  // z uniform: mean at the middle. Binomial / uniform standard errors, 4 sigma.
+  const double rc = 0.02 - kRadius;
+  std::size_t inner = 0, right = 0;
+  double zmean = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    inner += std::hypot(p.x[i].x(), p.x[i].y()) < rc / std::sqrt(2.0);
+    right += p.x[i].x() > 0.0;
+    zmean += p.x[i].z() / static_cast<double>(p.size());
+  }
+  const double n = static_cast<double>(p.size());
+  EXPECT_NEAR(inner / n, 0.5, 4 * std::sqrt(0.25 / n));
+  EXPECT_NEAR(right / n, 0.5, 4 * std::sqrt(0.25 / n));
+  EXPECT_NEAR(zmean, 0.001, 4 * 0.002 / std::sqrt(12.0 * n));
+}
+
+TEST(Insertion, ReproducibleFromTheSeed) {
+  const Particles a = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 7));
+  const Particles b = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 7));
+  const Particles d = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 8));
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.x[i], b.x[i]) << i;
+    same += (a.x[i] == d.x[i]);
+  }
+  EXPECT_EQ(same, 0u);
+}
+
+// The study's setup (DESIGN §3): 60,500 spheres of 100 um in R_ins = 5 mm, z in [0, 0.01] m periodic
+// (solid fraction 0.32). LIGGGHTS 3.8's insert/pack placed only 56,077 of them.
+TEST(Insertion, StudySixtyThousandFiveHundred) {
+  const Case c = insertion_case(60500, 0.005, 0.01, 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Particles p = insert_random_cylinder(c);
+  const double t_ins = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::size_t examined = 0;
+  check_inserted(p, c);
+  const double gap = min_gap_ratio(p, c, &examined);
+  const double phi = 60500.0 * 4.0 / 3.0 * pi * std::pow(kRadius, 3) / (pi * 0.005 * 0.005 * 0.01);
+  std::printf("  60,500 particles inserted in %.2f s (max_attempts_per_particle = %d); solid fraction %.4f; "
+              "min centre distance %.6f (2R); %zu close pairs examined\n",
+              t_ins, c.particles.insertion.max_attempts_per_particle, phi, gap, examined);
+  EXPECT_GE(gap, 1.0);
+  EXPECT_NEAR(phi, 0.3227, 1e-3);
+}
+
+// An impossible count: InsertionError, whose message says how many fit; and that many do fit
+// (the same seed places the same first particles, so asking for exactly that many succeeds).
+TEST(Insertion, ImpossibleCountSaysHowManyFit) {
+  Case c = insertion_case(5000, 0.002, 0.001, 3);  // 5000 spheres would be 167 % of the volume
+  c.particles.insertion.max_attempts_per_particle = 200;
+  std::int64_t placed = -1;
+  std::string msg;
+  try {
+    (void)insert_random_cylinder(c);
+  } catch (const InsertionError& e) {
+    placed = e.placed;
+    msg = e.what();
+  }
+  ASSERT_GT(placed, 0) << "no InsertionError";
+  EXPECT_LT(placed, 5000);
+  EXPECT_NE(msg.find("only " + std::to_string(placed) + " of the 5000"), std::string::npos) << msg;
+  std::printf("  message: %s\n", msg.c_str());
+  Case fit = c;
+  fit.particles.count = placed;
+  const Particles p = insert_random_cylinder(fit);
+  check_inserted(p, fit);
+  // the region too small for one sphere
+  Case tiny = insertion_case(1, 0.5 * kRadius, 0.001, 1);
+  EXPECT_THROW((void)insert_random_cylinder(tiny), InsertionError);
+}
+
+}  // namespace
+}  // namespace slagdem
