@@ -29,3 +29,7 @@ if(SLAGDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(SLAGDEM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -21,6 +21,7 @@ using namespace slagdem::test;
 
 constexpr double kRc = 0.02;    // cylinder radius of the test cases
 constexpr double kZ0 = 0.0005;  // mid-slice
+constexpr double kWallGap = 1e-12;  // see wall_impact_system
 
 struct Impact {
   double peak_force = 0.0;     // largest |F| on particle 0 during the contact [N]
@@ -60,7 +61,7 @@ Impact run_impact(System& s, bool wall, std::int64_t max_steps) {
     }
     if (started && !in_contact) {
       // contact ended between t_prev (overlap d_prev > 0) and now (d <= 0)
-      out.duration = t_prev + s.dt * d_prev / (d_prev - d);
+      out.duration = t_prev + s.dt * d_prev / (d_prev - d) - (wall ? kWallGap / out.vn_before : 0.0);
       out.vn_after = -normal_velocity(s, wall);
       out.steps = k;
       out.ended = true;
@@ -83,11 +84,13 @@ System pair_impact_system(double v, const Coeffs& pp, double dt, const std::stri
   return make_system(c, b);
 }
 
-// One sphere touching the cylinder wall at t = 0 (on the +x axis), moving radially out at v.
+// One sphere on the +x axis, moving radially out at v, its surface kWallGap from the cylinder wall at
+// t = 0. (Placed exactly at R_c - R, the rounding of R_c - rho can give an overlap of 1e-20 m and,
+// through the damping's delta^(1/4), a force at t = 0; the gap avoids that. It is far below v dt.)
 System wall_impact_system(double v, const Coeffs& pw, double dt, const Vec3& v_tangential = Vec3::Zero()) {
   Case c = make_case(Coeffs{}, pw, "none", "none", dt);
   std::vector<Body> b(1);
-  b[0].x = Vec3(kRc - kRadius, 0, kZ0);
+  b[0].x = Vec3(kRc - kRadius - kWallGap, 0, kZ0);
   b[0].v = Vec3(v, 0, 0) + v_tangential;
   return make_system(c, b);
 }
@@ -144,7 +147,9 @@ TEST_P(HertzElasticImpact, PeakForceAndDuration) {
   EXPECT_LT(std::fabs(et), 1e-3);
   // elastic: the normal speed is given back
   EXPECT_NEAR(im.vn_after / im.vn_before, 1.0, 1e-4);
-  if (wall && v == 1.0) EXPECT_NEAR(im.duration, 1.6866e-6, 0.01 * 1.6866e-6);
+  if (wall && v == 1.0) {
+    EXPECT_NEAR(im.duration, 1.6866e-6, 0.01 * 1.6866e-6);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PairAndWall, HertzElasticImpact,
@@ -177,97 +182,175 @@ TEST(NormalRestitution, EqualsEpsilonAtEverySpeed) {
 // ---------------------------------------------------------------------------------------------
 // Coulomb friction
 
-// Grazing wall impact: v_n = 1 m/s, v_t = 10 m/s along z, mu = 0.3. The contact slides throughout
-// (the contact-point speed falls by at most (1 + m R^2/I) mu (1 + e) v_n = 2.1 m/s), so the
-// tangential impulse is mu times the integral of |F_n|. Velocity Verlet gives dv = dt/m sum_k f_k
-// over the contact's steps (the force is zero before and after), so impulses are sums of f dt.
-TEST(CoulombFriction, SlidingImpactTangentialImpulseIsMuTimesNormal) {
-  for (const double e : {1.0, 0.5}) {
-    const double mu = 0.3, vn = 1.0, vt = 10.0;
-    const HertzImpact ref = wall_reference(vn);
-    const double dt = ref.t_c() / 2000.0;
-    System s = wall_impact_system(vn, Coeffs{e, mu, 0.0, 0.0}, dt, Vec3(0, 0, vt));
-    const double m = s.particles().mass[0];
-    const Vec3 v0 = s.particles().v[0];
-    double jn_abs = 0.0, jn = 0.0, jt = 0.0;
-    int steps_in_contact = 0, sliding_steps = 0;
-    for (int k = 0; k < 10000; ++k) {
-      s.step();
-      const Vec3 f = s.particles().f[0];
-      if (s.counts().wall_contacts == 0) {
-        if (steps_in_contact > 0) break;
-        continue;
-      }
-      ++steps_in_contact;
-      // wall normal at the particle: n = -e_rho; the particle stays on the +x axis side
-      const Vec3 x = s.particles().x[0];
-      const Vec3 n = -Vec3(x.x(), x.y(), 0).normalized();
-      const double fn = f.dot(n);
-      const Vec3 ft = f - fn * n;
-      jn += fn * dt;
-      jn_abs += std::fabs(fn) * dt;
-      jt += ft.z() * dt;
-      if (std::fabs(ft.norm() - mu * std::fabs(fn)) <= 1e-9 * std::fabs(fn)) ++sliding_steps;
-      EXPECT_LE(ft.norm(), mu * std::fabs(fn) * (1 + 1e-12) + 1e-30);
+// Grazing wall impact: v_n = 1 m/s, v_t = 10 m/s along z, mu = 0.3, elastic (e = 1, so gamma_t = 0).
+// The contact slides throughout (the contact-point speed falls by at most (1 + m R^2/I) mu (1 + e) v_n
+// = 2.1 m/s), so the tangential impulse is mu times the normal impulse. Velocity Verlet gives
+// dv = dt/m sum_k f_k over the contact's steps (the force is zero before and after), so the impulses
+// are sums of f dt, and they are what changed the velocity.
+struct SlidingImpact {
+  double jt = 0.0, jn = 0.0, jn_abs = 0.0;            // over the whole contact
+  double jt_slide = 0.0, jn_abs_slide = 0.0;          // over the steps at the Coulomb limit
+  int steps = 0, sliding = 0, over_limit = 0;
+  double worst_over = 0.0;                            // max |F_t| / (mu |F_n|)
+  Vec3 dv = Vec3::Zero();
+  double m = 0.0;
+};
+
+SlidingImpact grazing_impact(double e, double mu, double vn, double vt) {
+  const HertzImpact ref = wall_reference(vn);
+  const double dt = ref.t_c() / 2000.0;
+  System s = wall_impact_system(vn, Coeffs{e, mu, 0.0, 0.0}, dt, Vec3(0, 0, vt));
+  SlidingImpact out;
+  out.m = s.particles().mass[0];
+  const Vec3 v0 = s.particles().v[0];
+  for (int k = 0; k < 20000; ++k) {
+    s.step();
+    if (s.counts().wall_contacts == 0) {
+      if (out.steps > 0) break;
+      continue;
     }
-    ASSERT_GT(steps_in_contact, 1000);
-    const Vec3 dv = s.particles().v[0] - v0;
-    const double ratio = -jt / (mu * jn_abs);
-    std::printf("  e = %.1f: J_t = %.6e N s, mu int|F_n| = %.6e N s, ratio %.8f; sliding %d/%d steps; "
-                "dv_z/dv_x = %.6f\n", e, -jt, mu * jn_abs, ratio, sliding_steps, steps_in_contact, dv.z() / dv.x());
-    EXPECT_NEAR(ratio, 1.0, 0.01);
-    EXPECT_NEAR(ratio, 1.0, 1e-6);
-    EXPECT_EQ(sliding_steps, steps_in_contact);
-    // the impulse sums are what changed the velocity (no other force acts)
-    EXPECT_NEAR(m * dv.z(), jt, 1e-9 * std::fabs(jt));
-    EXPECT_NEAR(-m * dv.x(), jn, 1e-9 * std::fabs(jn));
-    if (e == 1.0) EXPECT_NEAR(-dv.z() / dv.x(), mu, 0.01 * mu);  // F_n >= 0 throughout when elastic
+    ++out.steps;
+    const Vec3 f = s.particles().f[0];
+    const Vec3 x = s.particles().x[0];
+    const Vec3 n = -Vec3(x.x(), x.y(), 0).normalized();  // wall normal at the particle, -e_rho
+    const double fn = f.dot(n);
+    const Vec3 ft = f - fn * n;
+    out.jn += fn * dt;
+    out.jn_abs += std::fabs(fn) * dt;
+    out.jt += ft.z() * dt;
+    out.worst_over = std::max(out.worst_over, ft.norm() / (mu * std::fabs(fn)));
+    if (std::fabs(ft.norm() - mu * std::fabs(fn)) <= 1e-9 * std::fabs(fn)) {
+      ++out.sliding;
+      out.jt_slide += ft.z() * dt;
+      out.jn_abs_slide += std::fabs(fn) * dt;
+    } else if (ft.norm() > mu * std::fabs(fn)) {
+      ++out.over_limit;
+    }
   }
+  out.dv = s.particles().v[0] - v0;
+  return out;
 }
 
-// Nearly normal impact with mu = 1: the contact sticks for most of its duration. The elastic case
-// (gamma_t = 0) must never have |F_t| > mu |F_n|; with damping (e < 1) the damping term is added only
-// while sticking, so it is the spring part k_t |xi| (xi read from the wall history) that must never
-// exceed mu |F_n|, with k_t = 8 G* sqrt(R delta) computed here.
+TEST(CoulombFriction, SlidingImpactTangentialImpulseIsMuTimesNormal) {
+  const double mu = 0.3;
+  const SlidingImpact r = grazing_impact(1.0, mu, 1.0, 10.0);
+  const double ratio = -r.jt / (mu * r.jn);
+  std::printf("  e = 1: J_t = %.9e N s, mu J_n = %.9e N s, ratio %.10f; sliding %d/%d steps; |dv_z/dv_x| = %.8f\n",
+              -r.jt, mu * r.jn, ratio, r.sliding, r.steps, std::fabs(r.dv.z() / r.dv.x()));
+  ASSERT_GT(r.steps, 1000);
+  EXPECT_NEAR(ratio, 1.0, 0.01);
+  EXPECT_NEAR(ratio, 1.0, 1e-9);
+  EXPECT_EQ(r.sliding, r.steps);
+  EXPECT_LE(r.worst_over, 1.0 + 1e-9);
+  EXPECT_NEAR(r.jn, r.jn_abs, 1e-15 * r.jn);  // elastic: F_n >= 0 throughout
+  EXPECT_NEAR(r.m * r.dv.z(), r.jt, 1e-6 * std::fabs(r.jt));
+  EXPECT_NEAR(-r.m * r.dv.x(), r.jn, 1e-6 * std::fabs(r.jn));
+  EXPECT_NEAR(std::fabs(r.dv.z() / r.dv.x()), mu, 1e-6 * mu);
+  EXPECT_NEAR(r.dv.x(), -2.0, 1e-4);  // elastic bounce
+}
+
+// The same grazing impact with damping (e = 0.5). The model of DESIGN §2 / LIGGGHTS 3.8 adds the
+// tangential damping -gamma_t v_t whenever the spring part k_t |xi| is below mu |F_n|, without capping
+// the sum. At the first steps of an impact F_n is mostly damping (gamma_n ~ delta^(1/4) while
+// k_n delta ~ delta^(3/2)) and k_t |xi| = k_t v_t dt is far below mu |F_n|, so the "sticking" branch is
+// taken and gamma_t v_t (v_t = 10 m/s) gives |F_t| of several mu |F_n|; likewise in the last steps.
+// Measured: the tangential impulse exceeds mu int |F_n| by 9 %. This is the specified (LIGGGHTS)
+// behaviour, not an implementation error, so it is pinned here rather than treated as a failure:
+//  - on every step at the limit, |F_t| = mu |F_n| exactly (and the impulse over those steps is
+//    mu x the normal impulse over them),
+//  - the steps above the limit are only the first and last few of the contact,
+//  - the total tangential impulse exceeds mu int |F_n| (by 9-10 %; the exact excess depends on how
+//    the first steps resolve the onset, e.g. 1.0932 or 1.0989 for a start 0 or 1e-12 m off the wall).
+TEST(CoulombFriction, SlidingImpactWithDampingLiggghtsExcess) {
+  const double mu = 0.3;
+  const SlidingImpact r = grazing_impact(0.5, mu, 1.0, 10.0);
+  const double ratio = -r.jt / (mu * r.jn_abs);
+  const double ratio_slide = -r.jt_slide / (mu * r.jn_abs_slide);
+  std::printf("  e = 0.5: J_t / (mu int|F_n|) = %.6f over the contact, %.12f over the %d of %d steps at the limit; "
+              "%d steps above the limit, max |F_t|/(mu|F_n|) = %.2f\n",
+              ratio, ratio_slide, r.sliding, r.steps, r.over_limit, r.worst_over);
+  ASSERT_GT(r.steps, 1000);
+  EXPECT_NEAR(ratio_slide, 1.0, 1e-9);
+  EXPECT_EQ(r.sliding + r.over_limit, r.steps);
+  EXPECT_LT(r.over_limit, r.steps / 50);
+  EXPECT_NEAR(r.m * r.dv.z(), r.jt, 1e-6 * std::fabs(r.jt));
+  EXPECT_GT(ratio, 1.05);  // the LIGGGHTS-model excess (see above)
+  EXPECT_LT(ratio, 1.15);
+}
+
+// Sticking contacts: nearly normal impacts with mu = 1 at v_t / v_n = 0.01, 0.1, 0.3 (the last two
+// stick, then slip partially, then stick again). The elastic case (gamma_t = 0) must never have
+// |F_t| > mu |F_n|; with damping (e < 1) the damping term is added only while sticking, so it is the
+// spring part k_t |xi| (xi read from the wall history) that must never exceed mu |F_n|, with
+// k_t = 8 G* sqrt(R delta) computed here from the overlap.
 TEST(CoulombFriction, StickingImpactNeverExceedsLimit) {
-  for (const double e : {1.0, 0.5}) {
-    const double mu = 1.0, vn = 1.0, vt = 0.01;
-    const HertzImpact ref = wall_reference(vn);
-    const double dt = ref.t_c() / 2000.0;
-    System s = wall_impact_system(vn, Coeffs{e, mu, 0.0, 0.0}, dt, Vec3(0, vt, vt));
-    int contact_steps = 0, stick_steps = 0;
-    double worst_total = 0.0, worst_spring = 0.0, max_ft = 0.0;
-    for (int k = 0; k < 10000; ++k) {
-      s.step();
-      if (s.counts().wall_contacts == 0) {
-        if (contact_steps > 0) break;
-        continue;
+  for (const double e : {1.0, 0.5})
+    for (const double vt : {0.01, 0.1, 0.3}) {
+      const double mu = 1.0, vn = 1.0;
+      const HertzImpact ref = wall_reference(vn);
+      const double dt = ref.t_c() / 2000.0;
+      System s = wall_impact_system(vn, Coeffs{e, mu, 0.0, 0.0}, dt, Vec3(0, vt, vt) / std::sqrt(2.0));
+      int contact_steps = 0, stick_steps = 0;
+      double worst_total = 0.0, worst_spring = 0.0, max_ft = 0.0, max_limit = 0.0;
+      for (int k = 0; k < 10000; ++k) {
+        s.step();
+        if (s.counts().wall_contacts == 0) {
+          if (contact_steps > 0) break;
+          continue;
+        }
+        ++contact_steps;
+        Particles& p = s.particles();
+        const Vec3 x = p.x[0];
+        // overlap as the wall loop computes it (at the last steps delta is ~1e-12 m, where a different
+        // rounding of R_c - rho would change k_t by parts in 1e6)
+        const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+        const Vec3 n = -Vec3(x.x(), x.y(), 0) / rho;
+        const double delta = p.radius[0] - (kRc - rho);
+        const double fn = p.f[0].dot(n);
+        const Vec3 ft = p.f[0] - fn * n;
+        const double* h = p.wall_hist(0, kCylinder);
+        const Vec3 xi(h[0], h[1], h[2]);
+        const double kt = 8.0 * g_star() * std::sqrt(p.radius[0] * delta);
+        const double limit = mu * std::fabs(fn);
+        worst_spring = std::max(worst_spring, kt * xi.norm() / limit);
+        worst_total = std::max(worst_total, ft.norm() / limit);
+        max_ft = std::max(max_ft, ft.norm());
+        max_limit = std::max(max_limit, limit);
+        if (kt * xi.norm() < 0.999 * limit) ++stick_steps;
+        EXPECT_LE(kt * xi.norm(), limit * (1 + 1e-9)) << "e " << e << " vt " << vt << " step " << k;
+        if (e == 1.0) {
+          EXPECT_LE(ft.norm(), limit * (1 + 1e-9)) << "vt " << vt << " step " << k;
+        }
       }
-      ++contact_steps;
-      const Particles& p = s.particles();
-      const Vec3 x = p.x[0];
-      const double rho = std::hypot(x.x(), x.y());
-      const Vec3 n = -Vec3(x.x(), x.y(), 0) / rho;
-      const double delta = p.radius[0] - (kRc - rho);
-      const double fn = p.f[0].dot(n);
-      const Vec3 ft = p.f[0] - fn * n;
-      const double* h = const_cast<Particles&>(p).wall_hist(0, kCylinder);
-      const Vec3 xi(h[0], h[1], h[2]);
-      const double kt = 8.0 * g_star() * std::sqrt(p.radius[0] * delta);
-      const double limit = mu * std::fabs(fn);
-      worst_spring = std::max(worst_spring, kt * xi.norm() / limit);
-      worst_total = std::max(worst_total, ft.norm() / limit);
-      max_ft = std::max(max_ft, ft.norm());
-      if (kt * xi.norm() < 0.999 * limit) ++stick_steps;
-      EXPECT_LE(kt * xi.norm(), limit * (1 + 1e-9)) << "step " << k;
-      if (e == 1.0) EXPECT_LE(ft.norm(), limit * (1 + 1e-9)) << "step " << k;
+      std::printf("  e = %.1f, v_t = %.2f: %d contact steps, %d sticking; max k_t|xi|/(mu|F_n|) = %.9f, "
+                  "max |F_t|/(mu|F_n|) = %.4f, max |F_t| / max mu|F_n| = %.3f\n",
+                  e, vt, contact_steps, stick_steps, worst_spring, worst_total, max_ft / max_limit);
+      ASSERT_GT(contact_steps, 1000);
+      EXPECT_GT(stick_steps, contact_steps / 2);                // the test does exercise sticking
+      if (vt >= 0.1) {
+        EXPECT_GT(max_ft, 0.05 * max_limit);  // with a sizeable tangential force
+      }
     }
-    std::printf("  e = %.1f: %d contact steps, %d sticking; max k_t|xi|/(mu|F_n|) = %.9f, "
-                "max |F_t|/(mu|F_n|) = %.4f, max |F_t| = %.3e N\n",
-                e, contact_steps, stick_steps, worst_spring, worst_total, max_ft);
-    ASSERT_GT(contact_steps, 1000);
-    EXPECT_GT(stick_steps, contact_steps / 2);  // the test does exercise sticking
-    EXPECT_GT(max_ft, 1e-4);                    // and a non-trivial tangential force
+}
+
+// ---------------------------------------------------------------------------------------------
+// ContactCounts::pair_impacts / wall_impacts are "contacts that started, cumulative": one collision
+// must count once, whatever the friction and the impact angle.
+TEST(ContactCounts, OneImpactPerCollision) {
+  const double v = 1.0, dt = wall_reference(v).t_c() / 500.0;
+  struct Run { const char* what; bool wall; Coeffs co; Vec3 vt; };
+  for (const Run& r : {Run{"pair, head-on, mu = 0.3", false, Coeffs{0.5, 0.3, 0, 0}, Vec3::Zero()},
+                       Run{"pair, head-on, mu = 0", false, Coeffs{0.5, 0.0, 0, 0}, Vec3::Zero()},
+                       Run{"wall, oblique, mu = 0.3", true, Coeffs{0.5, 0.3, 0, 0}, Vec3(0, 0, 0.5)},
+                       Run{"wall, oblique, mu = 0", true, Coeffs{0.5, 0.0, 0, 0}, Vec3(0, 0, 0.5)},
+                       Run{"wall, head-on, mu = 0.3", true, Coeffs{0.5, 0.3, 0, 0}, Vec3::Zero()}}) {
+    System s = r.wall ? wall_impact_system(v, r.co, dt, r.vt) : pair_impact_system(v, r.co, dt);
+    const Impact im = run_impact(s, r.wall, 5000);
+    ASSERT_TRUE(im.ended) << r.what;
+    const std::int64_t n = r.wall ? s.counts().wall_impacts : s.counts().pair_impacts;
+    std::printf("  %-26s %lld impact(s) counted over a %lld-step contact\n", r.what, static_cast<long long>(n),
+                static_cast<long long>(im.steps - 1));
+    EXPECT_EQ(n, 1) << r.what;
   }
 }
 

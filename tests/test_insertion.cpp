@@ -31,24 +31,33 @@ Case insertion_case(std::int64_t n, double r_ins, double z_max, std::uint64_t se
   return c;
 }
 
-// Smallest centre distance over all pairs relative to r_i + r_j, by a sweep along x (exact: every
-// pair closer than 2 r_max in x is examined), with the periodic minimum image in z.
+// Smallest centre distance over all pairs relative to r_i + r_j, with the periodic minimum image in z.
+// Exact: centres are binned in x-y columns of width 2 r_max spanning the whole height, and every pair
+// of particles in neighbouring columns (all z) is examined, so no pair closer than 2 r_max is missed.
 double min_gap_ratio(const Particles& p, const Case& c, std::size_t* pairs_examined = nullptr) {
   const std::size_t n = p.size();
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a].x() < p.x[b].x(); });
   const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  double lo = 0.0;
+  for (const Vec3& x : p.x) lo = std::max({lo, std::fabs(x.x()), std::fabs(x.y())});
+  const double w = 2.0 * rmax;
+  const int nc = std::max(1, static_cast<int>(std::ceil(2.0 * lo / w)) + 1);
+  auto col = [&](double v) { return std::clamp(static_cast<int>((v + lo) / w), 0, nc - 1); };
+  std::vector<std::vector<std::size_t>> cols(static_cast<std::size_t>(nc) * nc);
+  for (std::size_t i = 0; i < n; ++i) cols[static_cast<std::size_t>(col(p.x[i].y()) * nc + col(p.x[i].x()))].push_back(i);
   double worst = 1e300;
   std::size_t examined = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const std::size_t i = order[a];
-    for (std::size_t b = a + 1; b < n; ++b) {
-      const std::size_t j = order[b];
-      if (p.x[j].x() - p.x[i].x() >= 2.0 * rmax) break;
-      ++examined;
-      worst = std::min(worst, min_image(p.x[i], p.x[j], c).norm() / (p.radius[i] + p.radius[j]));
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = col(p.x[i].x()), cy = col(p.x[i].y());
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int jx = cx + dx, jy = cy + dy;
+        if (jx < 0 || jy < 0 || jx >= nc || jy >= nc) continue;
+        for (const std::size_t j : cols[static_cast<std::size_t>(jy * nc + jx)]) {
+          if (j <= i) continue;
+          ++examined;
+          worst = std::min(worst, min_image(p.x[i], p.x[j], c).norm() / (p.radius[i] + p.radius[j]));
+        }
+      }
   }
   if (pairs_examined) *pairs_examined = examined;
   return worst;
@@ -131,8 +140,12 @@ TEST(Insertion, ReproducibleFromTheSeed) {
 
 // The study's setup (DESIGN §3): 60,500 spheres of 100 um in R_ins = 5 mm, z in [0, 0.01] m periodic
 // (solid fraction 0.32). LIGGGHTS 3.8's insert/pack placed only 56,077 of them.
+// Random sequential insertion needs many tries per sphere near the end at this solid fraction: with
+// seed 1, 1,000 tries per particle place 50,526, 10,000 place 58,078, 100,000 place all 60,500 (measured),
+// so the test asks for 1,000,000 (the case default at the time of writing) explicitly.
 TEST(Insertion, StudySixtyThousandFiveHundred) {
-  const Case c = insertion_case(60500, 0.005, 0.01, 1);
+  Case c = insertion_case(60500, 0.005, 0.01, 1);
+  c.particles.insertion.max_attempts_per_particle = 1000000;
   const auto t0 = std::chrono::steady_clock::now();
   const Particles p = insert_random_cylinder(c);
   const double t_ins = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -141,7 +154,7 @@ TEST(Insertion, StudySixtyThousandFiveHundred) {
   const double gap = min_gap_ratio(p, c, &examined);
   const double phi = 60500.0 * 4.0 / 3.0 * pi * std::pow(kRadius, 3) / (pi * 0.005 * 0.005 * 0.01);
   std::printf("  60,500 particles inserted in %.2f s (max_attempts_per_particle = %d); solid fraction %.4f; "
-              "min centre distance %.6f (2R); %zu close pairs examined\n",
+              "min centre distance %.6f (2R); %zu pairs examined\n",
               t_ins, c.particles.insertion.max_attempts_per_particle, phi, gap, examined);
   EXPECT_GE(gap, 1.0);
   EXPECT_NEAR(phi, 0.3227, 1e-3);

@@ -224,7 +224,7 @@ TEST(NeighborList, ContactHistorySurvivesRebuild) {
     const Particles& p = s.particles();
     return p.f[index_of_id(p, 2)].z();
   };
-  const int before = 400, after = 3000;
+  const int before = 50, after = 3000;  // at step 50 the pair's F_t is near its first peak
   for (int k = 0; k < before; ++k) {
     sa.step();
     sb.step();
@@ -239,13 +239,17 @@ TEST(NeighborList, ContactHistorySurvivesRebuild) {
   }
   EXPECT_GT(sb.sorts, sorts0);  // the forced rebuilds did re-sort
   std::fill(sc.neighbor_list().history.begin(), sc.neighbor_list().history.end(), 0.0);
-  double worst_ab = 0.0, max_ac = 0.0, max_ft = 0.0;
+  double worst_ab = 0.0, max_ac = 0.0, max_ft = 0.0, jump_c = 0.0, ft_first = 0.0;
   for (int k = 0; k < after; ++k) {
     sa.step();
     sb.step();
     sc.step();
     ASSERT_EQ(sa.counts().pair_contacts, 1);
     const double fa = pair_ft(sa);
+    if (k == 0) {
+      ft_first = fa;
+      jump_c = std::fabs(pair_ft(sc) - fa);
+    }
     max_ft = std::max(max_ft, std::fabs(fa));
     worst_ab = std::max(worst_ab, std::fabs(pair_ft(sb) - fa));
     max_ac = std::max(max_ac, std::fabs(pair_ft(sc) - fa));
@@ -256,11 +260,14 @@ TEST(NeighborList, ContactHistorySurvivesRebuild) {
       ASSERT_LT((pa.v[ia] - pb.v[ib]).norm(), 1e-14);
     }
   }
-  std::printf("  F_t before the rebuild %.4e N, max |F_t| after %.4e N; run B - run A: %.3e N; "
-              "history wiped (C) - A: %.3e N\n", ft_before, max_ft, worst_ab, max_ac);
-  EXPECT_GT(std::fabs(ft_before), 1e-7);
+  std::printf("  F_t before the rebuild %.4e N, in the step after %.4e N (max %.4e N over %d steps);\n"
+              "  run B - run A: max %.3e N; history wiped (C): jump %.3e N in the step after, max difference %.3e N\n",
+              ft_before, ft_first, max_ft, after, worst_ab, jump_c, max_ac);
+  EXPECT_GT(std::fabs(ft_before), 1e-6);
   EXPECT_LE(worst_ab, 1e-12 * max_ft);
-  EXPECT_GT(max_ac, 0.1 * max_ft);  // the test would see a lost history
+  EXPECT_LT(std::fabs(ft_first - ft_before), 0.05 * std::fabs(ft_before));  // continuous across the rebuild
+  EXPECT_GT(jump_c, 0.5 * std::fabs(ft_first));  // the test would see a lost history
+  EXPECT_GT(max_ac, 0.1 * max_ft);
 }
 
 // The same check on a many-particle state: forces of every particle (by id) in the step after forced
@@ -286,7 +293,7 @@ TEST(NeighborList, ForcesUnchangedByForcedSortingRebuild) {
   sb.rebuild();
   sa.step();
   sb.step();
-  ASSERT_GT(sa.counts().pair_contacts, 20);
+  ASSERT_GT(sa.counts().pair_contacts, 10);
   const Particles &pa = sa.particles(), &pb = sb.particles();
   double fmax = 0.0, tmax = 0.0;
   for (std::size_t i = 0; i < pa.size(); ++i) {

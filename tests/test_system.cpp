@@ -116,12 +116,12 @@ TEST(NewtonThirdLaw, CollisionIndependentOfWhichParticleIsI) {
 
 // ~50 particles in a loose random cluster near the axis, random velocities ~1 m/s, every model
 // on (friction, cdt rolling, sjkr cohesion, e = 0.5), no body force: total linear momentum
-// conserved to round-off over 10,000 steps full of collisions.
+// conserved to round-off over 20,000 steps full of collisions.
 TEST(MomentumConservation, IsolatedCollidingCluster) {
   Case c = make_case(Coeffs{0.5, 0.3, 0.1, 1e5}, Coeffs{0.5, 0.3, 0.1, 1e5}, "cdt", "sjkr");
   c.domain.z_max = 0.002;
   std::mt19937_64 rng(5);
-  // a cube lattice of 4 x 4 x 3 = 48 sites, spacing 2.05 R, jittered, plus random velocities
+  // a cube lattice of 4 x 4 x 3 = 48 sites, spacing 2.02 R, radii 0.8-1 R, random velocities and spins
   std::vector<Body> b;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 4; ++i)
@@ -129,7 +129,7 @@ TEST(MomentumConservation, IsolatedCollidingCluster) {
       for (int k = 0; k < 3; ++k) {
         Body q;
         q.r = kRadius * (0.8 + 0.2 * (u(rng) + 1.0) / 2.0);
-        q.x = Vec3(2.05 * kRadius * (i - 1.5), 2.05 * kRadius * (j - 1.5), 0.001 + 2.05 * kRadius * (k - 1));
+        q.x = Vec3(2.02 * kRadius * (i - 1.5), 2.02 * kRadius * (j - 1.5), 0.001 + 2.02 * kRadius * (k - 1));
         q.v = Vec3(u(rng), u(rng), u(rng)) + Vec3(0.2, -0.1, 0.3);
         q.w = 500.0 * Vec3(u(rng), u(rng), u(rng));
         b.push_back(q);
@@ -140,15 +140,16 @@ TEST(MomentumConservation, IsolatedCollidingCluster) {
   for (std::size_t i = 0; i < s.particles().size(); ++i) scale += s.particles().mass[i] * s.particles().v[i].norm();
   std::int64_t contacts = 0;
   double worst = 0.0;
-  for (int k = 0; k < 10000; ++k) {
+  for (int k = 0; k < 20000; ++k) {
     s.step();
     contacts += s.counts().pair_contacts;
     worst = std::max(worst, (s.momentum() - p0).norm() / scale);
     ASSERT_EQ(s.counts().wall_contacts, 0);
   }
-  std::printf("  %lld pair-contact steps, %lld impacts; largest |P - P0| / sum m|v| = %.3e\n",
-              static_cast<long long>(contacts), static_cast<long long>(s.counts().pair_impacts), worst);
-  EXPECT_GT(s.counts().pair_impacts, 50);
+  // (collisions estimated from the contact-steps: a pair contact at ~1 m/s lasts ~150 steps)
+  std::printf("  %lld pair-contact steps (~%lld collisions); largest |P - P0| / sum m|v| = %.3e\n",
+              static_cast<long long>(contacts), static_cast<long long>(contacts / 150), worst);
+  EXPECT_GT(contacts, 50 * 150);
   EXPECT_LT(worst, 1e-12);
 }
 
@@ -194,11 +195,12 @@ TEST(EnergyConservation, ElasticPeriodicSlice) {
   const double k0 = s.energies().total();
   double worst = 0.0, worst_k = 0.0, max_pe_frac = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
-  double t_steps = 0.0;
+  std::int64_t pair_steps = 0, wall_steps = 0;
   for (std::int64_t k = 1; k <= steps; ++k) {
     s.step();
+    pair_steps += s.counts().pair_contacts;
+    wall_steps += s.counts().wall_contacts;
     if (k % 1000 == 0) {
-      t_steps += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double kin = s.energies().total();
       const double pe = potential(s);
       worst = std::max(worst, std::fabs((kin + pe) / e0 - 1.0));
@@ -207,15 +209,15 @@ TEST(EnergyConservation, ElasticPeriodicSlice) {
     }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("  %d particles, %lld steps in %.1f s; %lld pair impacts, %lld wall impacts, %lld neighbour builds\n"
+  // collisions estimated from the contact-steps (Hertz contact at ~1 m/s: ~150 steps pair, ~170 wall)
+  std::printf("  %d particles, %lld steps in %.1f s; ~%lld pair and ~%lld wall collisions, %lld neighbour builds\n"
               "  max |E/E0 - 1| = %.3e (kinetic + elastic); max |K/K0 - 1| = %.3e (kinetic only);"
               " max elastic share %.3e; rotational energy %.3e J\n",
-              n, static_cast<long long>(steps), wall_s, static_cast<long long>(s.counts().pair_impacts),
-              static_cast<long long>(s.counts().wall_impacts), static_cast<long long>(s.neighbor_list().builds), worst,
+              n, static_cast<long long>(steps), wall_s, static_cast<long long>(pair_steps / 150),
+              static_cast<long long>(wall_steps / 170), static_cast<long long>(s.neighbor_list().builds), worst,
               worst_k, max_pe_frac, s.energies().rotational);
-  (void)t_steps;
-  EXPECT_GT(s.counts().pair_impacts, 1000);
-  EXPECT_GT(s.counts().wall_impacts, 10);
+  EXPECT_GT(pair_steps, 1000 * 150);
+  EXPECT_GT(wall_steps, 10 * 170);
   EXPECT_LT(worst, 1e-4);
   EXPECT_EQ(s.energies().rotational, 0.0);
 }
@@ -241,7 +243,11 @@ TEST(SwirlBodyForce, SingleParticleFollowsEquations10And11) {
   EXPECT_NEAR(s.particles().f[0].x(), m * w * w * rho0, 1e-12 * m * w * w * rho0);
   EXPECT_NEAR(s.particles().f[0].y(), m * w * w * a * rho0, 1e-12 * m * w * w * a * rho0);
   std::int64_t k = 0;
+  Vec3 v_prev = Vec3::Zero();
+  double t_prev = 0.0;
   while (std::hypot(s.particles().x[0].x(), s.particles().x[0].y()) < rc) {
+    v_prev = s.particles().v[0];
+    t_prev = s.time;
     s.step();
     ++k;
     ASSERT_LT(k, 5000000);
@@ -277,9 +283,12 @@ TEST(SwirlBodyForce, SingleParticleFollowsEquations10And11) {
   EXPECT_LT(err_ana, 1e-6);
   EXPECT_LT(err_rk, 1e-6);
   EXPECT_EQ(x.z(), 0.0005);  // no axial part
-  // velocity too: z' = rho0 lam sinh(lam t)
-  const std::complex<double> va = rho0 * lam * std::sinh(lam * t);
-  EXPECT_LT(std::hypot(s.particles().v[0].x() - va.real(), s.particles().v[0].y() - va.imag()) / std::abs(va), 1e-6);
+  // velocity too, z' = rho0 lam sinh(lam t), at the last step inside r' (in the crossing step the
+  // second half kick already sees the zero force beyond r', which is right but not the smooth solution)
+  const std::complex<double> va = rho0 * lam * std::sinh(lam * t_prev);
+  const double err_v = std::hypot(v_prev.x() - va.real(), v_prev.y() - va.imag()) / std::abs(va);
+  std::printf("  relative velocity error one step before the crossing %.2e\n", err_v);
+  EXPECT_LT(err_v, 1e-6);
   // past the cut-off the force is zero
   s.step();
   EXPECT_EQ(s.particles().f[0], Vec3::Zero());

@@ -1,4 +1,4 @@
-// The `slagdem` command: run, check and restart DEM cases.
+// The `slagdem` command: run, check and restart DEM cases; analyse and compare run folders.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "slagdem/analysis/analyze.hpp"
 #include "slagdem/case.hpp"
 #include "slagdem/insertion.hpp"
 #include "slagdem/io/case_reader.hpp"
@@ -66,6 +67,55 @@ int main(int argc, char** argv) {
   rst->add_option("--end-tstar", end_tstar, "run until t/t* reaches this")->excludes(o_steps)->check(CLI::NonNegativeNumber);
   rst->add_flag("--quiet,-q", opts.quiet, "no progress line");
 
+  // analysis options shared by `analyze` and `compare`
+  slagdem::analysis::Options an_opts;
+  slagdem::analysis::EquilibriumOptions eq_opts;
+  auto add_analysis_options = [&](CLI::App* sub) {
+    sub->add_option("--bins", an_opts.bins, "radial profile bins (default 40)")->check(CLI::PositiveNumber);
+    sub->add_option("--bin-width", an_opts.bin_width, "profile bin width in particle diameters (default 0.25)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--near-wall-width", an_opts.near_wall_width,
+                    "width W of the near-wall region in m (default: R_c - r', 5 d without swirl)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--contact-tolerance", an_opts.contact_tolerance,
+                    "count a contact when the gap is below this fraction of R (default 0: overlap > 0)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--coverage-resolution", an_opts.coverage_cells_per_radius,
+                    "wall-coverage raster cells per particle radius (default 16)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--window", eq_opts.window, "equilibrium window W in t* (default 10)")->check(CLI::PositiveNumber);
+    sub->add_option("--drift-tol", eq_opts.drift_tolerance, "equilibrium: largest relative drift of the window mean (0.05)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--cv-tol", eq_opts.cv_tolerance, "equilibrium: largest coefficient of variation (0.05)")
+        ->check(CLI::PositiveNumber);
+  };
+
+  std::string an_dir, an_out;
+  std::int64_t an_frame = -1;
+  double an_tstar = -1.0;
+  bool an_quiet = false;
+  CLI::App* ana = app.add_subcommand("analyze", "wall-layer analysis of a run folder -> DIR/analysis/");
+  ana->add_option("dir", an_dir, "run folder")->required();
+  auto* o_frame = ana->add_option("--frame", an_frame, "analyse the VTK frame nearest this step (default: final_state.csv)")
+                      ->check(CLI::NonNegativeNumber);
+  ana->add_option("--tstar", an_tstar, "analyse the VTK frame nearest this t/t*")->excludes(o_frame)->check(CLI::NonNegativeNumber);
+  ana->add_option("--out", an_out, "output folder (default DIR/analysis)");
+  ana->add_flag("--quiet,-q", an_quiet, "no summary");
+  add_analysis_options(ana);
+
+  std::vector<std::string> cmp_dirs;
+  slagdem::analysis::CompareOptions cmp;
+  bool no_plots = false;
+  CLI::App* cmpc = app.add_subcommand("compare", "compare run folders: REPORT/report.md, metrics table and figures");
+  cmpc->add_option("dirs", cmp_dirs, "run folders")->required();
+  cmpc->add_option("--out,-o", cmp.out, "report folder")->required();
+  cmpc->add_option("--labels", cmp.labels, "one label per run (default: the run names)");
+  cmpc->add_option("--reference", cmp.reference, "run folder or label whose max K is K_ref (default: the nsp-nsw run)");
+  cmpc->add_flag("--reanalyze", cmp.reanalyze, "analyse every run again (default: only runs without an analysis)");
+  cmpc->add_flag("--no-plots", no_plots, "write the report without figures");
+  cmpc->add_flag("--quiet,-q", cmp.quiet, "no progress messages");
+  add_analysis_options(cmpc);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,6 +130,18 @@ int main(int argc, char** argv) {
       if (more_steps >= 0) opts.steps = more_steps;
       if (end_tstar >= 0) opts.end_tstar = end_tstar;
       return slagdem::restart_run(restart_dir, opts);
+    }
+    if (*ana) {
+      slagdem::analysis::FrameChoice f;
+      if (an_frame >= 0) f = {slagdem::analysis::FrameChoice::Kind::step, static_cast<double>(an_frame)};
+      if (an_tstar >= 0) f = {slagdem::analysis::FrameChoice::Kind::tstar, an_tstar};
+      return slagdem::analysis::analyze_command(an_dir, f, an_opts, eq_opts, an_out, an_quiet);
+    }
+    if (*cmpc) {
+      cmp.plots = !no_plots;
+      cmp.analysis = an_opts;
+      cmp.equilibrium = eq_opts;
+      return slagdem::analysis::compare_command(cmp_dirs, cmp);
     }
   } catch (const slagdem::io::InputError& e) {
     std::cerr << "slagdem: error: " << e.what() << "\n";

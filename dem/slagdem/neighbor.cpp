@@ -96,10 +96,8 @@ NeighborList::Saved NeighborList::save_history(const Particles& p) const {
   const auto h = static_cast<std::size_t>(history_size);
   for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
     for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-      const double* v = &history[k * h];
-      bool nonzero = false;
-      for (std::size_t m = 0; m < h; ++m) nonzero |= (v[m] != 0.0);
-      if (nonzero) items.emplace_back(key(p.id[i], p.id[neighbors[k]]), k);
+      // the last slot is the contact flag: only touching pairs carry their history over
+      if (history[k * h + h - 1] != 0.0) items.emplace_back(key(p.id[i], p.id[neighbors[k]]), k);
     }
   std::sort(items.begin(), items.end());
   s.keys.reserve(items.size());

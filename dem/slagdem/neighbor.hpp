@@ -55,7 +55,8 @@ class NeighborList {
   std::int64_t builds = 0;
   CellGrid grid;
 
-  // (key, history) of the contacts of the current list with non-zero history, sorted by key.
+  // (key, history) of the pairs of the current list that touch (last history slot, the contact
+  // flag, non-zero), sorted by key.
   struct Saved {
     std::vector<std::uint64_t> keys;
     std::vector<double> values;

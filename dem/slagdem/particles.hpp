@@ -8,9 +8,10 @@
 
 namespace slagdem {
 
-// Per-particle history against a wall: tangential displacement xi [m] and, for the
-// spring-type rolling model, the rolling torque [N m]. One slot per wall.
-inline constexpr int kWallHistorySize = 6;
+// Per-particle history against a wall: tangential displacement xi [m], for the spring-type
+// rolling model the rolling torque [N m], and last a flag that is 1 while in contact.
+// One such block per wall.
+inline constexpr int kWallHistorySize = 7;
 
 struct Particles {
   std::vector<std::int64_t> id;   // stable identity (1-based in files), kept through re-sorting

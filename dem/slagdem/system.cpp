@@ -31,7 +31,8 @@ using contact::ContactResult;
 template <class M>
 class ForceEngineImpl final : public ForceEngine {
  public:
-  int history_size() const override { return M::history_size; }
+  // the model's history, then one slot that is 1 while the pair touches (the contact flag)
+  int history_size() const override { return H; }
 
   void compute(System& s) override {
     Particles& p = s.particles();
@@ -50,12 +51,10 @@ class ForceEngineImpl final : public ForceEngine {
   }
 
  private:
-  static constexpr int H = M::history_size;
-
-  static bool fresh(const double* hist) {
-    if constexpr (H >= 3) return hist[0] == 0.0 && hist[1] == 0.0 && hist[2] == 0.0;
-    else return false;
-  }
+  static constexpr int H = M::history_size + 1;
+  static constexpr int kFlag = H - 1;
+  static constexpr int kWallFlag = kWallHistorySize - 1;
+  static_assert(M::history_size <= kWallFlag, "wall history slots too few for this model");
 
   void pair_loop(System& s, Particles& p, ContactCounts& cc) {
     const Geometry& g = s.geometry();
@@ -78,7 +77,12 @@ class ForceEngineImpl final : public ForceEngine {
         const double rsum = ri + p.radius[j];
         const double r2 = d.squaredNorm();
         if (r2 >= rsum * rsum) {
-          for (int m = 0; m < H; ++m) hist[m] = 0.0;
+          if constexpr (M::tangential_type::keep_after_separation) {
+            // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
+            for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
+          } else {
+            for (int m = 0; m < H; ++m) hist[m] = 0.0;
+          }
           continue;
         }
         Contact c;
@@ -98,7 +102,10 @@ class ForceEngineImpl final : public ForceEngine {
         c.wi = p.omega[i];
         c.wj = p.omega[j];
         c.wall = false;
-        if (fresh(hist)) ++cc.pair_impacts;
+        if (hist[kFlag] == 0.0) {
+          ++cc.pair_impacts;
+          hist[kFlag] = 1.0;
+        }
         ++cc.pair_contacts;
         const ContactResult r = M::evaluate(table(mi, p.material[j]), c, hist, dt);
         fi += r.f_i;
@@ -138,7 +145,10 @@ class ForceEngineImpl final : public ForceEngine {
     c.wi = p.omega[i];
     c.wj = Vec3::Zero();
     c.wall = true;
-    if (fresh(hist)) ++cc.wall_impacts;
+    if (hist[kWallFlag] == 0.0) {
+      ++cc.wall_impacts;
+      hist[kWallFlag] = 1.0;
+    }
     ++cc.wall_contacts;
     if (!p.touched_wall[i]) {
       p.touched_wall[i] = 1;
@@ -177,7 +187,7 @@ System::System(const Case& c) : case_(c), table_(c) {
   geom_.periodic_z = c.domain.z_boundary == ZBoundary::periodic;
   dt = c.time.dt;
   wall_material_index = c.material_index(c.wall_material);
-  engine_ = contact::with_model(c.models, [](auto model) -> std::unique_ptr<ForceEngine> {
+  engine_ = contact::with_model<std::unique_ptr<ForceEngine>>(c.models, [](auto model) -> std::unique_ptr<ForceEngine> {
     return std::make_unique<ForceEngineImpl<decltype(model)>>();
   });
 }

@@ -32,12 +32,16 @@ REGIMES = {
     "sp-sw":   {"pp": (0.1, 5.0e3, 0.0), "pw": (0.1, 5.0e3, 5.0e3)},
 }
 
-# Default windows (dt = 1e-8, the default state): as long as the round-off floor stays far below 1e-6.
-# Measured with --self-check 1e-15 (LIGGGHTS against itself from velocities scaled by 1+1e-15):
-#   nsp-nsw 10000 steps: 5e-14   sp-nsw 10000: 6e-11   nsp-sw 4000: 2e-9 (1e-7 by 5300, 1e-6 soon after)
-#   sp-sw 1200: 2e-11; sp-sw blows up in LIGGGHTS itself at about step 1400 (wall cdt with mu_r = 5e3 at
-#   dt = 1e-8; the study used dt = 1e-10 for SP-SW).
-DEFAULT_STEPS = {"nsp-nsw": 10000, "sp-nsw": 10000, "nsp-sw": 4000, "sp-sw": 1200}
+# Default windows (dt = 1e-8, the default state), chosen so that the round-off floor stays far below
+# 1e-6.  Floor = LIGGGHTS against itself started from velocities and spins scaled by 1+1e-15
+# (--self-check 1e-15), largest relative KE difference over the window:
+#   nsp-nsw 10000 steps: 5e-14     sp-nsw 10000: 6e-11     sp-sw 1300: 2e-11
+#   nsp-sw  2990: 3e-11, but 2e-6 by step 3530: the sticky wall's cdt torque (mu_r = 5e3) overshoots
+#           every step, and each time a spin passes near zero its direction -- and the torque's --
+#           is set by round-off.  (slagdem against LIGGGHTS meets such an event at step ~2420.)
+#   sp-sw   LIGGGHTS itself blows up at about step 1400 (wall cdt with mu_r = 5e3 at dt = 1e-8; the
+#           study used dt = 1e-10 for SP-SW), so its window ends before.
+DEFAULT_STEPS = {"nsp-nsw": 10000, "sp-nsw": 10000, "nsp-sw": 2000, "sp-sw": 1200}
 
 RADIUS = 1.0e-4
 DENSITY = 1100.0
@@ -71,6 +75,9 @@ def parse_args(argv=None):
     p.add_argument("--near-wall-width", type=float, default=6.0e-5, help="width of that band [m] (default 6e-5)")
     p.add_argument("--rolling", choices=("cdt", "epsd2"), default="cdt",
                    help="rolling-friction model of the wall contact (default cdt)")
+    p.add_argument("--tangential", choices=("history_liggghts", "history"), default="history_liggghts",
+                   help="slagdem's tangential model: history_liggghts keeps a separated pair's shear until the "
+                        "next list rebuild as LIGGGHTS 3.8 does (default); history starts every contact from zero")
     p.add_argument("--rebuild-every-step", action="store_true",
                    help="LIGGGHTS rebuilds its neighbour list every step (diagnosis: then a pair that separates "
                         "and touches again starts from zero shear, as in slagdem)")
@@ -80,7 +87,7 @@ def parse_args(argv=None):
     p.add_argument("--liggghts-only", action="store_true", help="only run LIGGGHTS (timing, collision counts)")
     p.add_argument("--self-check", type=float, default=None, metavar="EPS",
                    help="instead of slagdem, compare LIGGGHTS with LIGGGHTS started from the state with every "
-                        "velocity scaled by (1+EPS): how fast round-off-sized differences grow in this regime")
+                        "velocity and spin scaled by (1+EPS): how fast round-off-sized differences grow in this regime")
     p.add_argument("--show", type=int, default=0, help="also print the first SHOW compared rows")
     return p.parse_args(argv)
 
@@ -105,7 +112,7 @@ materials:
 interactions:
   - {{pair: particle-particle, restitution: {epp}, friction: {mupp}, rolling_friction: {murpp}, cohesion_energy_density: {coh}}}
   - {{pair: particle-wall,     restitution: {epw}, friction: {mupw}, rolling_friction: {murpw}, cohesion_energy_density: {coh}}}
-models: {{normal: hertz, tangential: history, rolling: {rolling}, cohesion: sjkr}}
+models: {{normal: hertz, tangential: {tangential}, rolling: {rolling}, cohesion: sjkr}}
 particles:
   radius: {r}
   material: particle
@@ -117,7 +124,7 @@ neighbor: {{skin: {skin}}}
 """.format(regime=args.regime, rc=yaml_num(CYL_RADIUS), h=yaml_num(HEIGHT), rho=yaml_num(DENSITY),
            y=yaml_num(YOUNG), nu=yaml_num(POISSON), epp=yaml_num(pp[0]), mupp=yaml_num(pp[1]),
            murpp=yaml_num(pp[2]), epw=yaml_num(pw[0]), mupw=yaml_num(pw[1]), murpw=yaml_num(pw[2]),
-           coh=yaml_num(COHESION), rolling=args.rolling, r=yaml_num(RADIUS), csv=csv_name, bf=bf,
+           coh=yaml_num(COHESION), tangential=args.tangential, rolling=args.rolling, r=yaml_num(RADIUS), csv=csv_name, bf=bf,
            dt=yaml_num(args.dt), steps=args.steps, thermo=args.thermo, skin=yaml_num(SKIN))
     with open(path, "w") as f:
         f.write(text)
@@ -206,20 +213,20 @@ def dump_snapshots(path, item):
 
 
 def count_contacts(wd):
-    """Distinct contacts seen in the sampled dumps: a contact counts once from the sample where it
-    first appears until the sample where it is gone."""
+    """Contacts in the sampled dumps: for each kind, (distinct contacts, peak, samples, per-sample counts).
+    A contact counts once from the sample where it first appears until the sample where it is gone."""
     out = {}
     for name, path, item, key in (
             ("particle-particle", "pp.local", "ENTRIES", lambda r: tuple(sorted((int(float(r[0])), int(float(r[1])))))),
             ("particle-wall", "pw.dump", "ATOMS", lambda r: int(r[0]))):
-        prev, new, peak, samples = set(), 0, 0, 0
+        prev, new, peak, per_sample = set(), 0, 0, []
         for snap in dump_snapshots(os.path.join(wd, path), item):
             cur = set(key(r) for r in snap)
             new += len(cur - prev)
             peak = max(peak, len(cur))
+            per_sample.append(len(cur))
             prev = cur
-            samples += 1
-        out[name] = (new, peak, samples)
+        out[name] = (new, peak, len(per_sample), per_sample)
     return out
 
 
@@ -236,10 +243,13 @@ def run_slagdem(args, wd):
     if r.returncode != 0:
         sys.stderr.write(r.stdout[-4000:])
         sys.exit("crosscheck: slagdem failed (exit %d), see %s" % (r.returncode, os.path.join(wd, "slagdem.out")))
-    return parse_energy_csv(os.path.join(out, "energy.csv")), dt
+    contacts = {}
+    return parse_energy_csv(os.path.join(out, "energy.csv"), contacts), contacts, dt
 
 
-def parse_energy_csv(path):
+def parse_energy_csv(path, contacts=None):
+    """{step: (KE_t, KE_r)}; if `contacts` is a dict, it is filled with {step: (pair_contacts,
+    wall_contacts)} when those columns exist."""
     if not os.path.exists(path):
         sys.exit("crosscheck: slagdem wrote no %s" % path)
     with open(path) as f:
@@ -249,12 +259,17 @@ def parse_energy_csv(path):
         if missing:
             sys.exit("crosscheck: %s lacks the column(s) %s (header: %s)" % (path, ", ".join(missing), ",".join(header)))
         i_s, i_t, i_r = (header.index(h) for h in need)
+        i_c = (header.index("pair_contacts"), header.index("wall_contacts")) \
+            if "pair_contacts" in header and "wall_contacts" in header else None
         rows = {}
         for line in f:
             w = line.strip().split(",")
             if len(w) < len(header):
                 continue
-            rows[int(float(w[i_s]))] = (float(w[i_t]), float(w[i_r]))
+            step = int(float(w[i_s]))
+            rows[step] = (float(w[i_t]), float(w[i_r]))
+            if i_c is not None and contacts is not None:
+                contacts[step] = (int(float(w[i_c[0]])), int(float(w[i_c[1]])))
     return rows
 
 
@@ -266,18 +281,21 @@ def rel(a, b):
     return d / s if s > 0 else 0.0
 
 
-def compare(lig, sla, tol, show=0, other="slagdem"):
+def compare(lig, sla, tol, show=0, other="slagdem", fine=1e-10):
+    """Per quantity: (largest relative difference, its step, first step above tol, first step above fine)."""
     steps = sorted(set(lig) & set(sla))
     res = {}
     for k, name in ((0, "translational"), (1, "rotational")):
-        worst, worst_step, first = 0.0, None, None
+        worst, worst_step, first, first_fine = 0.0, None, None, None
         for s in steps:
             r = rel(sla[s][k], lig[s][1 + k])
             if r > worst:
                 worst, worst_step = r, s
             if first is None and r > tol:
                 first = s
-        res[name] = (worst, worst_step, first)
+            if first_fine is None and r > fine:
+                first_fine = s
+        res[name] = (worst, worst_step, first, first_fine)
     if show:
         print("\n%8s  %24s %24s %9s  %24s %24s %9s" % ("step", "KE_t LIGGGHTS", "KE_t " + other, "rel",
                                                       "KE_r LIGGGHTS", "KE_r " + other, "rel"))
@@ -330,9 +348,10 @@ def main(argv=None):
           % (len(lig), t_lig, args.n * args.steps / t_lig, atoms))
     if atoms != [args.n]:
         print("crosscheck: LIGGGHTS lost atoms (expected %d throughout)" % args.n)
+    counts = None
     if not args.no_count:
-        c = count_contacts(wd)
-        for name, (new, peak, samples) in c.items():
+        c = counts = count_contacts(wd)
+        for name, (new, peak, samples, _) in c.items():
             print("LIGGGHTS %-17s contacts: %d distinct (at most %d at once; sampled every %d steps, %d samples)"
                   % (name, new, peak, args.thermo, samples))
     if args.liggghts_only:
@@ -344,13 +363,21 @@ def main(argv=None):
         make_state(args, wd2, args.self_check)
         lig2, t2 = run_liggghts(args, wd2, coeff, count=False)
         sla = {s: (v[1], v[2]) for s, v in lig2.items()}
-        print("LIGGGHTS (velocities x (1 %+.1e)): %d thermo rows, %.2f s wall" % (args.self_check, len(sla), t2))
+        print("LIGGGHTS (velocities, spins x (1 %+.1e)): %d thermo rows, %.2f s wall" % (args.self_check, len(sla), t2))
         other = "LIGGGHTS perturbed"
     else:
-        sla, t_sla = run_slagdem(args, wd)
+        sla, sla_contacts, t_sla = run_slagdem(args, wd)
         print("slagdem : %d energy rows, %.2f s wall (%.3g particle-steps/s)"
               % (len(sla), t_sla, args.n * args.steps / t_sla))
         other = "slagdem"
+        if counts and sla_contacts:
+            lig_steps = sorted(lig)  # the dumps are written at the thermo steps
+            for k, name in ((0, "particle-particle"), (1, "particle-wall")):
+                per = counts[name][3]
+                pairs = [(per[i], sla_contacts[s][k]) for i, s in enumerate(lig_steps[:len(per)]) if s in sla_contacts]
+                same = sum(a == b for a, b in pairs)
+                print("contacts %-17s at the compared steps: same count in both codes at %d of %d"
+                      % (name, same, len(pairs)))
 
     steps, res = compare(lig, sla, args.tol, args.show, other)
     only_l = sorted(set(lig) - set(sla))
@@ -363,13 +390,16 @@ def main(argv=None):
     if only_l or only_s:
         print("  steps only in LIGGGHTS: %d %s   only in slagdem: %d %s"
               % (len(only_l), only_l[:5], len(only_s), only_s[:5]))
-    print("  %-14s %14s %12s %22s  %s" % ("quantity", "max rel diff", "at step", "first step > tol", "verdict"))
+    print("  %-16s %13s %9s %17s %17s  %s" % ("quantity", "max rel diff", "at step", "first step > tol",
+                                               "first step > 1e-10", "verdict"))
     ok = bool(steps) and atoms == [args.n]
-    for name, (worst, ws, first) in res.items():
+    for name, (worst, ws, first, first_fine) in res.items():
         good = first is None
         ok = ok and good
-        print("  %-14s %14.3e %12s %22s  %s" % ("KE " + name, worst, ws if ws is not None else "-",
-                                               first if first is not None else "none", "OK" if good else "FAIL"))
+        print("  %-16s %13.3e %9s %17s %17s  %s" % ("KE " + name, worst, ws if ws is not None else "-",
+                                                  first if first is not None else "none",
+                                                  first_fine if first_fine is not None else "none",
+                                                  "OK" if good else "FAIL"))
     print_growth(lig, sla, steps)
     print("crosscheck %s: %s" % (args.regime, "PASS" if ok else "FAIL"))
     return 0 if ok else 1

@@ -46,7 +46,7 @@ def parse_args(argv=None):
     p.add_argument("--seed", type=int, default=12345, help="random seed (numpy PCG64)")
     p.add_argument("--max-attempts", type=int, default=2000000, help="placement attempts before giving up")
     p.add_argument("--perturb", type=float, default=0.0,
-                   help="multiply every velocity by (1 + PERTURB) after drawing it (round-off sensitivity tests)")
+                   help="multiply every velocity and spin by (1 + PERTURB) after drawing them (round-off sensitivity tests)")
     p.add_argument("--csv", default="state.csv", help="slagdem particle CSV to write")
     p.add_argument("--data", default="state.data", help="LIGGGHTS data file to write")
     p.add_argument("--material", default="particle", help="material name written to the CSV")
@@ -127,6 +127,7 @@ def make_state(args):
     omega = random_unit_vectors(rng, n) * wmag[:, None]
     if args.perturb:
         vel = vel * (1.0 + args.perturb)
+        omega = omega * (1.0 + args.perturb)
     return pos, vel, omega
 
 

@@ -1,7 +1,7 @@
 // A contact model: the sub-models composed in one fixed order
 //   normal -> cohesion -> tangential (Coulomb limit on the normal force without cohesion) -> rolling
 // (LIGGGHTS 3.8's order). The choice is made once per run: `with_model` turns the case's model
-// names into one of these types and calls a generic function with it, so the pair loop is
+// names (registry.hpp) into one of these types and calls a generic function with it, so the pair loop is
 // compiled for that combination with every sub-model inlined: no virtual call or string test
 // per contact.
 #pragma once
@@ -12,14 +12,9 @@
 #include <utility>
 
 #include "slagdem/case.hpp"
-#include "slagdem/contact/cohesion/cohesion_models.hpp"
 #include "slagdem/contact/contact.hpp"
-#include "slagdem/contact/normal/hertz.hpp"
 #include "slagdem/contact/pair_coeffs.hpp"
-#include "slagdem/contact/rolling/cdt.hpp"
-#include "slagdem/contact/rolling/epsd2.hpp"
-#include "slagdem/contact/rolling/none.hpp"
-#include "slagdem/contact/tangential/history.hpp"
+#include "slagdem/contact/registry.hpp"
 
 namespace slagdem::contact {
 
@@ -44,27 +39,30 @@ struct Model {
 };
 
 namespace detail {
-template <class F, class R>
-decltype(auto) with_cohesion(std::string_view name, F&& f) {
-  if (name == CohesionNone::name) return f(Model<Hertz, TangentialHistory, R, CohesionNone>{});
-  if (name == CohesionSjkr::name) return f(Model<Hertz, TangentialHistory, R, CohesionSjkr>{});
-  if (name == CohesionPaperEq9::name) return f(Model<Hertz, TangentialHistory, R, CohesionPaperEq9>{});
-  throw std::invalid_argument("unknown cohesion model '" + std::string(name) + "'");
+// Calls f(T{}) for the T of the list whose name is `name`.
+template <class R, class F, class... T>
+R select(TypeList<T...>, std::string_view name, const char* what, F&& f) {
+  R out{};
+  bool found = false;
+  ((!found && name == std::string_view(T::name) ? (out = f(T{}), found = true) : false), ...);
+  if (!found) throw std::invalid_argument("unknown " + std::string(what) + " model '" + std::string(name) + "'");
+  return out;
 }
 }  // namespace detail
 
-// Calls f(Model<...>{}) for the models named in the case (names from contact/registry.hpp).
-template <class F>
-decltype(auto) with_model(const Models& m, F&& f) {
-  if (m.normal != Hertz::name) throw std::invalid_argument("unknown normal model '" + m.normal + "'");
-  if (m.tangential != TangentialHistory::name)
-    throw std::invalid_argument("unknown tangential model '" + m.tangential + "'");
-  if (m.rolling == RollingNone::name) return detail::with_cohesion<F, RollingNone>(m.cohesion, std::forward<F>(f));
-  if (m.rolling == RollingCdt::name) return detail::with_cohesion<F, RollingCdt>(m.cohesion, std::forward<F>(f));
-  if (m.rolling == RollingEpsd2::name) return detail::with_cohesion<F, RollingEpsd2>(m.cohesion, std::forward<F>(f));
-  if (m.rolling == RollingCdtNoReverse::name)
-    return detail::with_cohesion<F, RollingCdtNoReverse>(m.cohesion, std::forward<F>(f));
-  throw std::invalid_argument("unknown rolling model '" + m.rolling + "'");
+// Calls f(Model<...>{}) for the models named in the case and returns its result (type R).
+template <class R, class F>
+R with_model(const Models& m, F&& f) {
+  using detail::select;
+  return select<R>(NormalModels{}, m.normal, "normal", [&](auto n) {
+    return select<R>(TangentialModels{}, m.tangential, "tangential", [&](auto t) {
+      return select<R>(RollingModels{}, m.rolling, "rolling", [&](auto r) {
+        return select<R>(CohesionModels{}, m.cohesion, "cohesion", [&](auto c) {
+          return f(Model<decltype(n), decltype(t), decltype(r), decltype(c)>{});
+        });
+      });
+    });
+  });
 }
 
 }  // namespace slagdem::contact

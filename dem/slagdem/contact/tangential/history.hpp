@@ -17,6 +17,8 @@ namespace slagdem::contact {
 struct TangentialHistory {
   static constexpr const char* name = "history";
   static constexpr int history_size = 3;  // xi [m]
+  // xi is forgotten when the contact ends
+  static constexpr bool keep_after_separation = false;
 
   static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double* hist,
                    double dt, ContactResult& out) {
@@ -46,6 +48,17 @@ struct TangentialHistory {
     out.torque_i -= c.cri * nxf;
     out.torque_j -= c.crj * nxf;
   }
+};
+
+// Tangential model `history_liggghts`: the same force, with LIGGGHTS 3.8's bookkeeping of xi:
+// when a pair separates its xi is not cleared, and if the pair touches again before the next
+// neighbour-list rebuild the new contact starts from the old xi (a rebuild keeps the history of
+// touching pairs only). slagdem's `history` starts every contact from xi = 0. Offered to reproduce
+// LIGGGHTS runs exactly (the cross-check, tools/liggghts/); the difference is a few per cent of
+// the tangential force of the few pairs that touch again within one list lifetime.
+struct TangentialHistoryLiggghts : TangentialHistory {
+  static constexpr const char* name = "history_liggghts";
+  static constexpr bool keep_after_separation = true;
 };
 
 }  // namespace slagdem::contact

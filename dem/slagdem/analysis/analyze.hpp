@@ -1,0 +1,87 @@
+// `slagdem analyze` (one run folder -> DIR/analysis/) and `slagdem compare` (several run folders
+// -> a report folder with report.md and figures). tools/analysis/README.md documents both.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slagdem/analysis/equilibrium.hpp"
+#include "slagdem/analysis/metrics.hpp"
+#include "slagdem/analysis/snapshot.hpp"
+#include "slagdem/case.hpp"
+
+namespace slagdem::analysis {
+
+struct FrameChoice {
+  enum class Kind { final_state, step, tstar };
+  Kind kind = Kind::final_state;
+  double value = 0.0;  // step (Kind::step) or t/t* (Kind::tstar)
+};
+
+// One scalar of the comparison table (metrics.csv, analysis.json "metrics").
+struct Metric {
+  std::string group, key;
+  double value = 0.0;
+  std::string unit, description;
+  bool integer = false;
+};
+
+struct EnergySeries {
+  std::vector<std::int64_t> step;
+  std::vector<double> time, t_over_tstar, k, k_trans, k_rot;
+  std::vector<std::int64_t> pair_contacts, wall_contacts;
+};
+// energy.csv (columns by header name); an absent file is an empty series.
+EnergySeries read_energy(const std::string& path);
+
+struct RunAnalysis {
+  std::string dir, name;
+  Case config;
+  double t_star = 0.0, dt = 0.0;
+  FrameChoice frame;
+  Snapshot snap;
+  Options opts;
+  EquilibriumOptions eq_opts;
+  SnapshotAnalysis a;
+  std::vector<Impact> impacts;
+  ImpactSummary imp;
+  EnergySeries energy;
+  Equilibrium eq;
+  std::vector<Metric> metrics;
+};
+
+// Reads the run folder (case.resolved.yaml, the chosen state, wall_impacts.csv, energy.csv) and
+// computes every metric. Throws io::InputError for a folder that is not a run or a bad frame choice.
+RunAnalysis analyze_run(const std::string& dir, const FrameChoice& frame, const Options& o,
+                        const EquilibriumOptions& e);
+
+// Writes analysis.json and the CSVs into out_dir (replaced as a whole: written beside it first).
+void write_analysis(const RunAnalysis& r, const std::string& out_dir);
+
+// The rows of a metrics.csv written by write_analysis.
+std::vector<Metric> read_metrics_csv(const std::string& path);
+
+// `slagdem analyze`: analyse and write; prints a short summary unless quiet. Returns the exit status.
+int analyze_command(const std::string& dir, const FrameChoice& frame, const Options& o, const EquilibriumOptions& e,
+                    const std::string& out_dir, bool quiet);
+
+struct CompareOptions {
+  std::vector<std::string> labels;  // one per run (default: the run's name)
+  std::string reference;            // label, run name or run folder (default: the run whose name has nsp-nsw)
+  std::string out;                  // report folder
+  bool reanalyze = false;           // analyse even runs that have an analysis
+  bool plots = true;                // run the Python figure script
+  bool quiet = false;
+  Options analysis;
+  EquilibriumOptions equilibrium;
+};
+
+// `slagdem compare`. Returns the exit status (1 if the figures could not be made).
+int compare_command(const std::vector<std::string>& dirs, const CompareOptions& o);
+
+// Where tools/ is: $SLAGDEM_TOOLS, else the compile definition SLAGDEM_TOOLS_DIR, else the first
+// tools/analysis found walking up from the executable. Empty if none.
+std::string tools_dir();
+
+}  // namespace slagdem::analysis
