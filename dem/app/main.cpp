@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     sub->add_option("--bin-width", an_opts.bin_width, "profile bin width in particle diameters (default 0.25)")
         ->check(CLI::PositiveNumber);
     sub->add_option("--near-wall-width", an_opts.near_wall_width,
-                    "width W of the near-wall region in m (default: R_c - r', 5 d without swirl)")
+                    "width W of the near-wall region in m (default: max(R_c - r', 5 d))")
         ->check(CLI::PositiveNumber);
     sub->add_option("--contact-tolerance", an_opts.contact_tolerance,
                     "count a contact when the gap is below this fraction of R (default 0: overlap > 0)")

@@ -153,7 +153,7 @@ class ForceEngineImpl final : public ForceEngine {
     if (!p.touched_wall[i]) {
       p.touched_wall[i] = 1;
       const double vn = -p.v[i].dot(n);
-      s.impacts.push_back({p.id[i], s.step_count, s.time, p.x[i], vn, (p.v[i] + vn * n).norm(), wall});
+      s.impacts.push_back({p.id[i], s.step_count, s.time, {p.x[i].x(), p.x[i].y(), p.x[i].z()}, vn, (p.v[i] + vn * n).norm(), wall});
     }
     const ContactResult r = M::evaluate(pc, c, hist, s.dt);
     p.f[i] += r.f_i;

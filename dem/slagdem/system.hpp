@@ -41,7 +41,7 @@ struct WallImpact {
   std::int64_t id = 0;
   std::int64_t step = 0;
   double time = 0.0;            // s
-  Vec3 x = Vec3::Zero();        // position [m]
+  double x[3] = {0.0, 0.0, 0.0};  // position [m] (plain doubles: the record is trivially copyable)
   double normal_speed = 0.0;    // towards the wall [m/s]
   double tangential_speed = 0.0;  // along the wall [m/s]
   int wall = 0;                 // WallIndex

@@ -64,7 +64,7 @@ Context make_context(const Case& c, const Snapshot& s, const Options& o) {
   ctx.radius = s.size() ? rsum / static_cast<double>(s.size()) : c.particles.radius;
   ctx.diameter = 2.0 * ctx.radius;
   if (o.near_wall_width > 0.0) ctx.near_wall_width = o.near_wall_width;
-  else if (ctx.swirl) ctx.near_wall_width = ctx.rc - ctx.cutoff_radius;
+  else if (ctx.swirl) ctx.near_wall_width = std::max(ctx.rc - ctx.cutoff_radius, 5.0 * ctx.diameter);
   else ctx.near_wall_width = 5.0 * ctx.diameter;
   return ctx;
 }
@@ -77,10 +77,19 @@ double disc_lens_area(double a, double c, double b) {
     const double m = std::min(a, b);
     return pi * m * m;
   }
-  const double ca = std::clamp((c * c + a * a - b * b) / (2.0 * c * a), -1.0, 1.0);
-  const double cb = std::clamp((c * c + b * b - a * a) / (2.0 * c * b), -1.0, 1.0);
-  const double k = (-c + a + b) * (c + a - b) * (c - a + b) * (c + a + b);
-  return a * a * std::acos(ca) + b * b * std::acos(cb) - 0.5 * std::sqrt(std::max(0.0, k));
+  // Half-angles of the chord seen from each centre; lens = the two circular segments. Written to
+  // stay accurate when b and c are large and close (a small sphere near a big wall): no
+  // difference of large areas, and x - sin x by its series for small x.
+  const double k = (a + (b - c)) * (a + (c - b)) * ((c - a) + b) * (c + a + b);
+  const double y = 0.5 * std::sqrt(std::max(0.0, k)) / c;            // half chord
+  const double xa = ((c - b) * (c + b) + a * a) / (2.0 * c);         // chord from the a-centre, towards 0
+  const double xb = ((c - a) * (c + a) + b * b) / (2.0 * c);         // chord from the origin
+  auto segment = [](double r, double half) {                         // r^2 (2h - sin 2h) / 2
+    const double x = 2.0 * half;
+    const double f = x < 1e-2 ? x * x * x / 6.0 * (1.0 - x * x / 20.0 * (1.0 - x * x / 42.0)) : x - std::sin(x);
+    return 0.5 * r * r * f;
+  };
+  return segment(a, std::atan2(y, xa)) + segment(b, std::atan2(y, xb));
 }
 
 double cap_volume(double R, double h) {

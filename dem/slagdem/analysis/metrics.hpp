@@ -19,7 +19,7 @@ namespace slagdem::analysis {
 struct Options {
   int bins = 40;                     // radial profile bins
   double bin_width = 0.25;           // bin width in particle diameters
-  double near_wall_width = -1.0;     // m; < 0: R_c - r' (the body-force-free gap), 5 d without swirl
+  double near_wall_width = -1.0;     // m; < 0: max(R_c - r', 5 d) (R_c - r': the body-force-free gap)
   double contact_tolerance = 0.0;    // contact when the gap is < tolerance * R (0: overlap > 0, as the DEM)
   int coverage_cells_per_radius = 16;  // raster resolution of the wall coverage
   int impact_speed_bins = 20;        // histogram of impact speeds, 0 .. max speed
@@ -137,7 +137,8 @@ struct RegionEnergy {
 };
 enum Region : int { kWall = 0, kLayer = 1, kRest = 2 };
 // region of each particle: kWall touching the cylinder, kLayer other particles with s <= W,
-// kRest the others (with W = R_c - r' these are the particles of the body-force region rho < r').
+// kRest the others (when W = R_c - r', as in the study's cases, these are the particles of the
+// body-force region rho < r').
 std::vector<int> regions(const Snapshot& s, const Context& ctx, const std::vector<std::uint8_t>& touching);
 std::array<RegionEnergy, 3> energy_by_region(const Snapshot& s, const Context& ctx, const std::vector<int>& region);
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -33,8 +34,14 @@ struct Writer {
   void put(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
   template <class T>
   void put_vec(const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(v.size());
     buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  // Eigen vectors are three contiguous doubles each
+  void put_vec(const std::vector<Vec3>& v) {
+    put<std::uint64_t>(v.size());
+    buf.append(reinterpret_cast<const char*>(v.data()->data()), v.size() * sizeof(Vec3));
   }
 };
 
@@ -56,7 +63,13 @@ struct Reader {
     if ((expect != static_cast<std::size_t>(-1) && n != expect) || pos + n * sizeof(T) > buf.size())
       throw std::runtime_error(fmt::format("{}: checkpoint does not match the run (array size {})", file, n));
     v.resize(n);
-    std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    if constexpr (std::is_same_v<T, Vec3>) {
+      static_assert(sizeof(Vec3) == 3 * sizeof(double));
+      std::memcpy(v.data()->data(), buf.data() + pos, n * sizeof(T));
+    } else {
+      static_assert(std::is_trivially_copyable_v<T>);
+      std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    }
     pos += n * sizeof(T);
   }
 };

@@ -38,7 +38,7 @@ std::string wall_impacts_csv(const System& s) {
   fmt::format_to(std::back_inserter(b), "id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall\n");
   for (const WallImpact& m : s.impacts) {
     fmt::format_to(std::back_inserter(b), "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", m.id,
-                   m.step, m.time, m.x.x(), m.x.y(), m.x.z(), m.normal_speed, m.tangential_speed,
+                   m.step, m.time, m.x[0], m.x[1], m.x[2], m.normal_speed, m.tangential_speed,
                    std::hypot(m.normal_speed, m.tangential_speed),
                    std::atan2(m.normal_speed, m.tangential_speed) * 180.0 / pi, walls[m.wall]);
   }
