@@ -1,4 +1,4 @@
-// Micro-benchmarks of the DEM core on the study's reference setup (DESIGN §3): 60,500 particles of
+// Micro-benchmarks of the DEM core on the study's reference setup (the study's Section 3): 60,500 particles of
 // 100 um inserted at rest in R_ins = 5 mm, z in [0, 0.01] m periodic, cylinder radius 0.02 m,
 // NSP-NSW coefficients, models hertz/history/cdt/sjkr, swirl body force, dt = 1e-8 s.
 //

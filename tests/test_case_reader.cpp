@@ -20,7 +20,7 @@ using slagdem::io::write_case_yaml;
 
 namespace {
 
-// The DESIGN §5 reference slice (NSP-NSW), one line per entry so that tests can name line numbers.
+// The README: Case files, Outputs reference slice (NSP-NSW), one line per entry so that tests can name line numbers.
 const std::vector<std::string> kRef = {
     /* 1*/ "name: nsp-nsw-slice",
     /* 2*/ "domain: {cylinder_radius: 0.02, z_min: 0.0, z_max: 0.001, z_boundary: periodic}",
@@ -516,7 +516,7 @@ TEST(CaseDerive, ReferenceSetup) {
   const slagdem::Derived d = slagdem::derive(c);
   EXPECT_DOUBLE_EQ(d.l_star, 1.0e-4);
   EXPECT_NEAR(d.a_star, 3.29 * 200.0 * 200.0 * 0.019, 1e-9);
-  EXPECT_NEAR(d.t_star, 2.0e-4, 0.005 * 2.0e-4);  // DESIGN §3: t* = 2e-4 s with a = 2.29
+  EXPECT_NEAR(d.t_star, 2.0e-4, 0.005 * 2.0e-4);  // the study's Section 3: t* = 2e-4 s with a = 2.29
   const double G = 3.0e9 / (2.0 * 1.37);
   const double rayleigh = std::numbers::pi * 1.0e-4 * std::sqrt(1100.0 / G) / (0.1631 * 0.37 + 0.8766);
   EXPECT_NEAR(d.rayleigh_time, rayleigh, 1e-12 * rayleigh);
@@ -526,7 +526,7 @@ TEST(CaseDerive, ReferenceSetup) {
   EXPECT_EQ(d.total_steps, std::llround(100.0 * d.t_star / 1.0e-8));
 }
 
-// The Hertz contact time of DESIGN §6, t_c = 2.87 (m*^2/(R* Y*^2 v))^(1/5), for the reference material
+// The Hertz contact time of Hertz theory, t_c = 2.87 (m*^2/(R* Y*^2 v))^(1/5), for the reference material
 // against the wall at 1 m/s is 1.688 us; the "about 1.85 us" quoted beside it does not follow from that
 // formula. The check below integrates the elastic Hertz impact m d'' = -4/3 Y* sqrt(R) d^1.5 directly.
 TEST(CaseDerive, HertzContactTimeMatchesTheElasticImpact) {

@@ -1,5 +1,5 @@
 // Single collisions run through the full System (neighbour list, force loop, velocity Verlet),
-// measured against analytic contact mechanics (DESIGN §6):
+// measured against analytic contact mechanics (Hertz theory):
 //  - Hertz elastic impact: peak force and duration, pair and wall, 0.1 / 1 / 10 m/s;
 //  - normal restitution = epsilon for every speed, pair and wall;
 //  - Coulomb friction: a sliding grazing impact gives tangential impulse = mu x normal impulse;
@@ -104,15 +104,15 @@ HertzImpact wall_reference(double v) { return HertzImpact{y_star(), kRadius, sph
 // ---------------------------------------------------------------------------------------------
 
 TEST(HertzImpactReference, ContactTimeConstant) {
-  // the exact constant of t_c = C (m*^2/(R* Y*^2 v))^(1/5) and DESIGN §6's 2.87
+  // the exact constant of t_c = C (m*^2/(R* Y*^2 v))^(1/5) and the handbook constant 2.87
   EXPECT_NEAR(HertzImpact::tc_constant(), 2.86827, 1e-5);
   EXPECT_LT(std::fabs(2.87 / HertzImpact::tc_constant() - 1.0), 1e-3);
   // the two forms of t_c agree
   const HertzImpact h = wall_reference(1.0);
   EXPECT_NEAR(h.t_c(), h.t_c_from_delta(), 1e-12 * h.t_c());
-  // Reference material, particle-wall, 1 m/s: t_c = 1.6866 us by the formula of DESIGN §6.
-  // DESIGN §6 also prints "t_c ~ 1.85 us (~185 steps)" for this case: that number does not follow from
-  // its own formula (2.87 (m^2/(R Y*^2 v))^(1/5) = 1.6876 us with m = 4.608e-9 kg, R = 1e-4 m,
+  // Reference material, particle-wall, 1 m/s: t_c = 1.6866 us by the formula of Hertz theory.
+  // A figure sometimes quoted for this case, "t_c ~ 1.85 us (~185 steps)", does not follow from
+  // the formula (2.87 (m^2/(R Y*^2 v))^(1/5) = 1.6876 us with m = 4.608e-9 kg, R = 1e-4 m,
   // Y* = 1.7379e9 Pa); it is 9.7 % too long. The simulation below gives 1.6866 us.
   EXPECT_NEAR(h.t_c(), 1.6866e-6, 0.0002e-6);
   // slagdem's derived number (printed by `slagdem check`) uses 2.87: within 0.1 % of exact
@@ -249,7 +249,7 @@ TEST(CoulombFriction, SlidingImpactTangentialImpulseIsMuTimesNormal) {
   EXPECT_NEAR(r.dv.x(), -2.0, 1e-4);  // elastic bounce
 }
 
-// The same grazing impact with damping (e = 0.5). The model of DESIGN §2 / LIGGGHTS 3.8 adds the
+// The same grazing impact with damping (e = 0.5). The model of README: Physics / LIGGGHTS 3.8 adds the
 // tangential damping -gamma_t v_t whenever the spring part k_t |xi| is below mu |F_n|, without capping
 // the sum. At the first steps of an impact F_n is mostly damping (gamma_n ~ delta^(1/4) while
 // k_n delta ~ delta^(3/2)) and k_t |xi| = k_t v_t dt is far below mu |F_n|, so the "sticking" branch is

@@ -1,5 +1,5 @@
 // The contact sub-model kernels called directly with hand-built contacts, against the formulas of
-// DESIGN §2 written out in the test: Hertz normal force and damping, the tangential history
+// README: Physics written out in the test: Hertz normal force and damping, the tangential history
 // spring with its Coulomb cap, rolling friction `cdt` and the cohesion areas of `sjkr` and
 // `paper_eq9`.
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ contact::PairCoeffs coeffs(double e, double mu, double mur, double c) {
   return contact::make_pair_coeffs(kParticle, kWall, Interaction{"particle", "wall", e, mu, mur, c});
 }
 
-// beta and the damping coefficient of DESIGN §2, written out here
+// beta and the damping coefficient of README: Physics, written out here
 double beta_of(double e) { return std::log(e) / std::sqrt(std::log(e) * std::log(e) + pi * pi); }
 double gamma_of(double e, double s, double m) { return -2.0 * std::sqrt(5.0 / 6.0) * beta_of(e) * std::sqrt(s * m); }
 
@@ -181,7 +181,7 @@ TEST(ContactKernels, RollingCdtWallTorqueMagnitudeAndDirection) {
   }
   // a spin with a part about n (torsion): the torque stays in the tangent plane, opposite to the
   // tangential part of w_r, never larger than mu_r k_n delta R. (Its magnitude uses |w_r| of the
-  // full vector, as LIGGGHTS 3.8 does - see rolling/cdt.hpp; DESIGN §2 normalises the tangential
+  // full vector, as LIGGGHTS 3.8 does - see rolling/cdt.hpp; README: Physics normalises the tangential
   // part: both give the same direction, which is what is checked here.)
   c.wi = Vec3(500.0, 100.0, -100.0);
   double hist[3] = {0, 0, 0};

@@ -138,7 +138,7 @@ TEST(Insertion, ReproducibleFromTheSeed) {
   EXPECT_EQ(same, 0u);
 }
 
-// The study's setup (DESIGN §3): 60,500 spheres of 100 um in R_ins = 5 mm, z in [0, 0.01] m periodic
+// The study's setup (the study's Section 3): 60,500 spheres of 100 um in R_ins = 5 mm, z in [0, 0.01] m periodic
 // (solid fraction 0.32). LIGGGHTS 3.8's insert/pack placed only 56,077 of them.
 // Random sequential insertion needs many tries per sphere near the end at this solid fraction: with
 // seed 1, 1,000 tries per particle place 50,526, 10,000 place 58,078, 100,000 place all 60,500 (measured),

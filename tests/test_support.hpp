@@ -1,5 +1,5 @@
 // Shared helpers of the slagdem verification tests: building cases and particle sets in code,
-// and reference formulas written out independently of the core (DESIGN §2, §6) so that the
+// and reference formulas written out independently of the core (README: Physics; Hertz theory) so that the
 // tests compare slagdem against numbers it did not produce.
 #pragma once
 
@@ -20,7 +20,7 @@
 namespace slagdem::test {
 
 // ---------------------------------------------------------------------------------------------
-// Reference material of the study (DESIGN §3)
+// Reference material of the study (the study's Section 3)
 inline constexpr double kDensity = 1100.0;
 inline constexpr double kYoung = 3.0e9;
 inline constexpr double kPoisson = 0.37;
@@ -104,7 +104,7 @@ inline std::size_t index_of_id(const Particles& p, std::int64_t id) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Independent reference formulas (DESIGN §2 / §6), written from the specification.
+// Independent reference formulas (README: Physics; Hertz theory), written from the specification.
 
 inline double sphere_mass(double r, double rho = kDensity) { return rho * 4.0 / 3.0 * pi * r * r * r; }
 inline double sphere_inertia(double r, double rho = kDensity) { return 0.4 * sphere_mass(r, rho) * r * r; }
@@ -120,7 +120,7 @@ inline double g_star() { return 1.0 / (2.0 * 2.0 * (2.0 - kPoisson) * (1.0 + kPo
 //   Int = Gamma(2/5) Gamma(1/2) / (5/2 Gamma(9/10)) = 1.4716376,
 // so t_c = 2.9432752 delta_max / v = 2 Int (15/16)^(2/5) (m*^2/(R* Y*^2 v))^(1/5)
 //        = 2.8682657 (m*^2/(R* Y*^2 v))^(1/5).
-// DESIGN §6 prints 2.87 for the last constant: 0.06 % above the exact 2.86827, well inside the
+// Hertz theory prints 2.87 for the last constant: 0.06 % above the exact 2.86827, well inside the
 // tests' 1 %; the tests use the exact constant anyway. (2.9432752 is the constant of the
 // form t_c = C delta_max / v, not of the (m*^2/(R* Y*^2 v))^(1/5) form.)
 struct HertzImpact {

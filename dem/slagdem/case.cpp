@@ -1,4 +1,4 @@
-// Derived numbers of a case (DESIGN §2, §3, §6).
+// Derived numbers of a case (README: Physics; the study's Section 3; Hertz theory).
 #include "slagdem/case.hpp"
 
 #include <cmath>
@@ -11,7 +11,7 @@ Derived derive(const Case& c) {
   Derived d;
   const double R = c.particles.radius;
 
-  // l* = R_p; a* = (1 + a) omega^2 r'; t* = sqrt(l*/a*), 0 without a (turning) swirl (DESIGN §3)
+  // l* = R_p; a* = (1 + a) omega^2 r'; t* = sqrt(l*/a*), 0 without a (turning) swirl (the study's Section 3)
   d.l_star = R;
   if (c.body_force.type == BodyForceType::swirl) {
     const BodyForce& b = c.body_force;
@@ -22,14 +22,14 @@ Derived derive(const Case& c) {
   const int ip = c.material_index(c.particles.material);
   const int iw = c.material_index(c.wall_material);
   if (ip >= 0) {
-    // Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = Y / (2 (1 + nu)) (DESIGN §2, guards)
+    // Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = Y / (2 (1 + nu)) (README: Physics, guards)
     const Material& p = c.materials[ip];
     const double G = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));
     d.rayleigh_time = pi * R * std::sqrt(p.density / G) / (0.1631 * p.poisson_ratio + 0.8766);
     d.dt_over_rayleigh = d.rayleigh_time > 0.0 ? c.time.dt / d.rayleigh_time : 0.0;
     if (iw >= 0) {
       // Hertz elastic impact on the wall at v = 1 m/s: t_c = 2.87 (m*^2 / (R* Y*^2 v))^(1/5),
-      // R* = R, m* = m (wall: no curvature, infinite mass), 1/Y* = (1-nu_p^2)/Y_p + (1-nu_w^2)/Y_w (DESIGN §6)
+      // R* = R, m* = m (wall: no curvature, infinite mass), 1/Y* = (1-nu_p^2)/Y_p + (1-nu_w^2)/Y_w (Hertz theory)
       const Material& w = c.materials[iw];
       const double y_star = 1.0 / ((1.0 - p.poisson_ratio * p.poisson_ratio) / p.youngs_modulus +
                                    (1.0 - w.poisson_ratio * w.poisson_ratio) / w.youngs_modulus);

@@ -162,7 +162,7 @@ class Check(unittest.TestCase):
         for regime in REGIMES:
             for variant in ("slice", "full"):
                 r = slagdem("check", case_path(regime, variant), check=True)
-                # derived numbers of the study's setup: t* = 2.0e-4 s (DESIGN §3)
+                # derived numbers of the study's setup: t* = 2.0e-4 s (the study's Section 3)
                 m = re.search(r"t\* = sqrt\(l\*/a\*\)\s+([0-9.eE+-]+) s", r.stdout)
                 self.assertIsNotNone(m, r.stdout)
                 self.assertAlmostEqual(float(m.group(1)) / 2.0e-4, 1.0, delta=0.005)

@@ -2,7 +2,7 @@
 """Cross-check slagdem against LIGGGHTS 3.8 on one body-force regime.
 
 Both programs start from the same state (make_state.py: particles near the cylinder wall, moving
-toward it, spinning), use the study's coefficients for the chosen regime (DESIGN.md section 3) and
+toward it, spinning), use the study's coefficients for the chosen regime (the study's Section 3) and
 run the same steps; the translational and rotational kinetic energies printed every --thermo
 steps are compared step by step.
 
@@ -24,7 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DECK = os.path.join(HERE, "in.slagdem-crosscheck")
 MAKE_STATE = os.path.join(HERE, "make_state.py")
 
-# DESIGN.md section 3: (restitution, friction, rolling friction) per pair; pp rolling friction off
+# the study's Section 3: (restitution, friction, rolling friction) per pair; pp rolling friction off
 REGIMES = {
     "nsp-nsw": {"pp": (0.9, 0.3, 0.0), "pw": (0.9, 0.3, 0.3)},
     "nsp-sw":  {"pp": (0.9, 0.3, 0.0), "pw": (0.1, 5.0e3, 5.0e3)},

@@ -292,17 +292,26 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   r.name = summary_field(dir, "name");
   if (r.name.empty()) r.name = r.config.name;
 
-  if (frame.kind == FrameChoice::Kind::final_state) {
-    const fs::path fsp = dir / "final_state.csv";
-    if (!fs::is_regular_file(fsp))
-      throw InputError(fmt::format("{}: no final_state.csv (the run has not finished; use --frame or --tstar)", dir_s));
+  const fs::path fsp = dir / "final_state.csv";
+  FrameChoice use = frame;
+  if (frame.kind == FrameChoice::Kind::final_state && !fs::is_regular_file(fsp)) {
+    // a stopped run (signal, physical fault): its newest frame is the latest state there is
+    const std::vector<FrameRef> frames = list_frames(dir_s, r.dt);
+    if (frames.empty())
+      throw InputError(fmt::format("{}: no final_state.csv and no VTK frames: nothing to analyse", dir_s));
+    use = FrameChoice{FrameChoice::Kind::step, static_cast<double>(frames.back().step)};
+    r.note = fmt::format("the run has no final_state.csv (not finished): analysed its last frame, step {}",
+                         frames.back().step);
+    r.frame = use;
+  }
+  if (use.kind == FrameChoice::Kind::final_state) {
     r.snap = read_final_state(fsp.string(), r.config);
     const std::string steps = summary_field(dir, "steps"), time = summary_field(dir, "time");
     if (!steps.empty()) r.snap.step = std::stoll(steps);
     if (!time.empty()) r.snap.time = std::stod(time);
   } else {
     const std::vector<FrameRef> frames = list_frames(dir_s, r.dt);
-    const FrameRef f = nearest_frame(frames, frame.value, frame.kind == FrameChoice::Kind::step, r.t_star, dir_s);
+    const FrameRef f = nearest_frame(frames, use.value, use.kind == FrameChoice::Kind::step, r.t_star, dir_s);
     r.snap = read_vtp(f.path);
     r.snap.step = f.step;
     r.snap.time = f.time;
@@ -314,7 +323,7 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   r.a = analyze_snapshot(r.snap, ctx, o);
 
   r.impacts = read_impacts((dir / "wall_impacts.csv").string());
-  if (frame.kind != FrameChoice::Kind::final_state) {  // impacts up to the analysed state
+  if (use.kind != FrameChoice::Kind::final_state) {  // impacts up to the analysed state
     std::erase_if(r.impacts, [&](const Impact& m) { return m.step > r.snap.step; });
   }
   r.imp = summarize_impacts(r.impacts, o, r.t_star);
@@ -421,8 +430,8 @@ void write_analysis(const RunAnalysis& r, const std::string& out_dir) {
     std::string j = "{\n";
     j += fmt::format("  \"run\": {{\"dir\": {}, \"name\": {}, \"t_star\": {}, \"dt\": {}}},\n", jstr(r.dir), jstr(r.name),
                      num(r.t_star), num(r.dt));
-    j += fmt::format("  \"frame\": {{\"kind\": {}, \"requested\": {}, \"source\": {}, \"step\": {}, \"time\": {}, \"t_over_tstar\": {}}},\n",
-                     jstr(frame_kind_name(r.frame)), r.frame.kind == FrameChoice::Kind::final_state ? "null" : num(r.frame.value),
+    j += fmt::format("  \"frame\": {{\"kind\": {}, \"note\": {}, \"requested\": {}, \"source\": {}, \"step\": {}, \"time\": {}, \"t_over_tstar\": {}}},\n",
+                     jstr(frame_kind_name(r.frame)), jstr(r.note), r.frame.kind == FrameChoice::Kind::final_state ? "null" : num(r.frame.value),
                      jstr(r.snap.source), r.snap.step, num(r.snap.time),
                      num(r.t_star > 0 && r.snap.time >= 0 ? r.snap.time / r.t_star : kNaN));
     j += fmt::format("  \"options\": {{\"bins\": {}, \"bin_width_diameters\": {}, \"near_wall_width\": {}, \"contact_tolerance\": {}, "
@@ -519,6 +528,7 @@ int analyze_command(const std::string& dir, const FrameChoice& frame, const Opti
   const RunAnalysis r = analyze_run(dir, frame, o, e);
   const std::string out = out_dir.empty() ? (fs::path(dir) / "analysis").string() : out_dir;
   write_analysis(r, out);
+  if (!r.note.empty()) std::cerr << "slagdem analyze: note: " << r.note << "\n";
   if (!quiet) {
     const Layer& L = r.a.layer;
     const double d = r.a.ctx.diameter;
@@ -633,6 +643,7 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
     if (o.reanalyze || !fs::is_regular_file(aj) || !fs::is_regular_file(d / "analysis" / "metrics.csv")) {
       if (!o.quiet) std::cerr << "slagdem compare: analysing " << d.string() << "\n";
       const RunAnalysis r = analyze_run(d.string(), FrameChoice{}, o.analysis, o.equilibrium);
+      if (!r.note.empty()) std::cerr << "slagdem compare: note: " << d.string() << ": " << r.note << "\n";
       write_analysis(r, (d / "analysis").string());
     }
     metrics.push_back(read_metrics_csv((d / "analysis" / "metrics.csv").string()));

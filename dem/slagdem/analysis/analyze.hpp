@@ -40,6 +40,7 @@ struct RunAnalysis {
   Case config;
   double t_star = 0.0, dt = 0.0;
   FrameChoice frame;
+  std::string note;  // e.g. "no final_state.csv: analysed the last frame"
   Snapshot snap;
   Options opts;
   EquilibriumOptions eq_opts;
@@ -53,6 +54,8 @@ struct RunAnalysis {
 
 // Reads the run folder (case.resolved.yaml, the chosen state, wall_impacts.csv, energy.csv) and
 // computes every metric. Throws io::InputError for a folder that is not a run or a bad frame choice.
+// The default state is final_state.csv; a run without one (stopped by a signal or a physical fault)
+// is analysed at its newest VTK frame, with a note saying so.
 RunAnalysis analyze_run(const std::string& dir, const FrameChoice& frame, const Options& o,
                         const EquilibriumOptions& e);
 

@@ -1,4 +1,4 @@
-// Per-pair contact coefficients with the effective properties precomputed (DESIGN §2).
+// Per-pair contact coefficients with the effective properties precomputed (README: Physics).
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Case-file reader, validator, `--set` overrides and resolved-YAML writer (see case_reader.hpp
-// for every key, its unit, default and allowed range; DESIGN §5 for the contract).
+// for every key, its unit, default and allowed range; README: Case files, Outputs for the contract).
 #include "slagdem/io/case_reader.hpp"
 
 #include <fmt/format.h>
@@ -514,7 +514,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
     r.fail(bs.at("cutoff_radius"), bs.sub("cutoff_radius"),
            fmt::format("cutoff_radius {} is not inside the cylinder (radius {})", B.cutoff_radius, D.cylinder_radius),
            "must be > 0 and < domain.cylinder_radius");
-  // t* = sqrt(l*/a*) exists only with a swirl that turns (DESIGN §3)
+  // t* = sqrt(l*/a*) exists only with a swirl that turns (the study's Section 3)
   const bool has_tstar = B.type == BodyForceType::swirl && B.omega > 0.0;
   const std::string no_tstar = B.type == BodyForceType::none ? "body_force.type is none" : "body_force.omega is 0";
 

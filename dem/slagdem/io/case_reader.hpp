@@ -1,6 +1,6 @@
 // Case-file reader: YAML -> validated slagdem::Case, `--set` overrides, resolved-YAML writer.
 //
-// Every key of a case file (DESIGN §5), its unit and its default. "required" keys have no default.
+// Every key of a case file (README: Case files, Outputs), its unit and its default. "required" keys have no default.
 // All values are SI. Numbers must be finite (no .nan/.inf) and plain (a quoted "1100" is a string).
 // Integers may be written as 6050, 1e6 or 6050.0, but not 6050.5.
 //
@@ -40,7 +40,7 @@
 //   wall_material                     material name     wall               a defined material
 //   body_force.type                   swirl | none      swirl
 //   body_force.omega                  rad/s             200                >= 0
-//   body_force.tangential_ratio       -                 2.29               >= 0 (a of DESIGN §3)
+//   body_force.tangential_ratio       -                 2.29               >= 0 (a of the study's Section 3)
 //   body_force.cutoff_radius          m                 0.019              > 0; swirl: < cylinder_radius
 //       (the swirl parameters are kept, and type-checked, also with type none)
 //   time.dt                           s                 1e-8               > 0

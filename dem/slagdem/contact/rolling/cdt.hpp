@@ -4,7 +4,7 @@
 //   torque -M_r on i, +M_r on j. The force is the elastic normal force only; against a wall
 //   R* = R_i. Note: LIGGGHTS normalises by the full |w_r| before removing the normal part, so
 //   a spin component about n shortens the torque; slagdem does the same (this differs from
-//   normalising the tangential part, which DESIGN §2 prints, only when w_r has a normal part).
+//   normalising the tangential part, which README: Physics prints, only when w_r has a normal part).
 // See Ai et al., Powder Technol. 206 (2011) 269 (model A).
 #pragma once
 
