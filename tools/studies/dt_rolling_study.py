@@ -306,6 +306,9 @@ def main(argv=None):
                         args.reuse, logs)
         finer[m] = {"dir": d, "summary": s, "energy": read_energy(d)}
     total_seconds = time.time() - t_start
+    every_run = [app] + [r["summary"] for r in runs.values()] + [r["summary"] for r in finer.values()]
+    runs_seconds = sum(x.get("elapsed_seconds", x["wall_seconds"]) for x in every_run)
+    runs_cpu = sum(x.get("cpu_seconds", x["wall_seconds"]) for x in every_run)
 
     # same simulated times in every run
     t_ref = runs[(MODELS[0], REF_DT)]["energy"]["time"]
@@ -340,6 +343,18 @@ def main(argv=None):
             fine_cmp[(m, dt)] = {e: compare(runs[(m, dt)]["energy"][col][:nf], r["energy"][col], k0, args.floor)
                                  for e, col, _ in ENERGIES}
 
+    vs_fine_cdt = {}   # every run (first nf rows) against cdt at 1e-11 s, the converged study setup
+    if "cdt" in finer:
+        ref_e = finer["cdt"]["energy"]
+        for m in MODELS:
+            for dt in DTS:
+                vs_fine_cdt[(m, dt)] = {e: compare(runs[(m, dt)]["energy"][col][:nf], ref_e[col], k0, args.floor)
+                                        for e, col, _ in ENERGIES}
+        for m in finer:
+            if m != "cdt":
+                vs_fine_cdt[(m, 1e-11)] = {e: compare(finer[m]["energy"][col], ref_e[col], k0, args.floor)
+                                           for e, col, _ in ENERGIES}
+
     def cost(m, dt):
         if dt == 1e-11:
             s = finer[m]["summary"]
@@ -352,28 +367,36 @@ def main(argv=None):
         return max(v if np.isfinite(v) else float("inf") for v in vals)
 
     def passes(d):
-        return worst(d, "rel") <= args.tol, worst(d, "k0") <= args.tol_k0
+        """(criterion 1: all rel <= tol, 2: all budget <= tol_k0, 1b: rel of translational and total <= tol)"""
+        trtot = max(d[e]["rel"][0] if np.isfinite(d[e]["rel"][0]) else float("inf") for e in ("tr", "tot"))
+        return worst(d, "rel") <= args.tol, worst(d, "k0") <= args.tol_k0, trtot <= args.tol
 
     # 3b. plot
     colours = {"cdt": "tab:red", "epsd2": "tab:blue", "cdt_noreverse": "tab:green"}
     styles = {1e-10: "-", 1e-9: "--", 1e-8: ":"}
     widths = {1e-10: 2.4, 1e-9: 1.6, 1e-8: 1.4}
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharex=True)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.2), sharex=True)
     for ax, (e, col, name) in zip(axes, ENERGIES[:2]):
         for (m, dt), r in sorted(runs.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
             y = r["energy"][col]
             ok = y > 0
             ax.plot(APPROACH_TSTAR + tt[ok], y[ok], styles[dt], color=colours[m], lw=widths[dt],
                     label=f"{m}, Δt = {dt:g} s")
+        for m, r in finer.items():
+            y = r["energy"][col]
+            ok = y > 0
+            ax.plot(APPROACH_TSTAR + tt[:nf][ok], y[ok], "-.", color="black" if m == "cdt" else "tab:olive",
+                    lw=1.3, label=f"{m}, Δt = 1e-11 s (to t/t* = {APPROACH_TSTAR + tt[nf - 1]:.2f})")
         ax.set_yscale("log")
         ax.set_xlabel("t / t*")
         ax.set_ylabel(f"{name} kinetic energy [J]")
         ax.set_title(f"{name} KE, SP–SW front ({n} particles)")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8, frameon=False)
     fig.suptitle("SP–SW slice, leading front continued from t/t* = 39.5 (Δt = 1e-8 s approach): "
                  "time step and rolling model", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     fig.savefig(args.plot, dpi=120)
     plt.close(fig)
 
@@ -394,8 +417,11 @@ def main(argv=None):
     w("# SP–SW: time step and rolling model")
     w("")
     w(f"Made by `/usr/bin/python3 tools/studies/dt_rolling_study.py` (see README.md here) on "
-      f"{datetime.datetime.now():%Y-%m-%d %H:%M}, `{version}`, runs in `{args.work}`; total runtime "
-      f"{total_seconds / 60:.1f} min, all runs one after the other on one core. Every number below is measured; "
+      f"{datetime.datetime.now():%Y-%m-%d %H:%M}, `{version}`, runs in `{args.work}`. Runtime: "
+      f"{runs_seconds / 60:.1f} min of simulation ({runs_cpu / 60:.1f} min CPU), all runs one after the other on "
+      f"one core" + (f"; this invocation reused those runs (`--reuse`) and took {total_seconds / 60:.1f} min"
+                           if abs(total_seconds - runs_seconds) > 60 else "")
+      + ". Every number below is measured; "
       f"nothing is fitted.")
     w("")
     dem_note = ("" if binfo.get("dem_local_changes", 0) == 0 else
@@ -504,57 +530,121 @@ def main(argv=None):
         w("")
         w("\\* CPU seconds of the full-window run scaled to this shorter window.")
         w("")
+        if vs_fine_cdt:
+            w(f"Every run against `cdt` at Δt = 1e-11 s (the study's model, at the finest Δt) over t/t* = {tf}:")
+            w("")
+            w("| rolling | Δt [s] | rel tr | rel rot | rel total | budget tr | budget rot | budget total "
+              f"| K_total({tcol(nf - 1)}) / cdt 1e-11 | CPU s (full window) |")
+            w("|---|---|---|---|---|---|---|---|---|---|")
+            kref = finer["cdt"]["energy"]["kinetic_energy"][nf - 1]
+            for (m, dt), c in sorted(vs_fine_cdt.items(), key=lambda kv: (MODELS.index(kv[0][0]), kv[0][1])):
+                y = (finer[m] if dt == 1e-11 else runs[(m, dt)])["energy"]["kinetic_energy"][nf - 1]
+                w(f"| {m} | {dt:g} | {three(c, 'rel')} | {three(c, 'k0')} | {y / kref:.3g} "
+                  f"| {cost(m, dt):.1f}{' (1 t*)' if dt == 1e-11 else ''} |")
+            w("")
     w("![translational and rotational kinetic energy against t/t*](dt_rolling.png)")
     w("")
 
     # conclusion: generated from the numbers above with the two stated criteria
+    yn = {True: "yes", False: "no"}
+    kend = {key: r["energy"]["kinetic_energy"][-1] for key, r in runs.items()}
     w("## Conclusion")
     w("")
-    w(f"Criteria (options of the script, not from the study): (1) strict — every *rel* difference "
-      f"(translational, rotational, total) ≤ {100 * args.tol:g} % over the whole window; (2) energy budget — every "
-      f"*budget* difference ≤ {100 * args.tol_k0:g} % of K₀.")
+    w(f"Criteria (options of this script; the study gives none): (1) strict — every *rel* difference "
+      f"(translational, rotational and total) ≤ {100 * args.tol:g} % at every energy row; (2) energy budget — every "
+      f"*budget* difference ≤ {100 * args.tol_k0:g} % of K₀; (1b) as (1) for translational and total KE only (the "
+      f"rotational KE stays below a few tenths of a per cent of K₀ and its relative differences are large in every "
+      f"comparison). The front loses "
+      f"{100 * (1 - kend[STUDY_REF] / k0):.1f} % of K₀ in its wall impacts (cdt, 1e-10 s); what the time step changes "
+      f"is mostly the small remainder, the kinetic energy the particles keep after impact (K_end).")
     w("")
-    rot_share = {m: runs[(m, REF_DT)]["energy"]["kinetic_energy_rotational"].max() / k0 for m in MODELS}
+    # 1. the time-step effect per model
     parts = []
     for m in MODELS:
-        p9, p8 = passes(conv[(m, 1e-9)]), passes(conv[(m, 1e-8)])
-        parts.append(
-            f"`{m}` against its own 1e-10 s run: 1e-9 s differs by at most {fmt_pct(worst(conv[(m, 1e-9)], 'rel'))} "
-            f"(rel) / {fmt_pct(worst(conv[(m, 1e-9)], 'k0'))} of K₀ (budget), 1e-8 s by "
-            f"{fmt_pct(worst(conv[(m, 1e-8)], 'rel'))} / {fmt_pct(worst(conv[(m, 1e-8)], 'k0'))}; "
-            f"criterion 1 met at 1e-9/1e-8 s: {'yes' if p9[0] else 'no'}/{'yes' if p8[0] else 'no'}, "
-            f"criterion 2: {'yes' if p9[1] else 'no'}/{'yes' if p8[1] else 'no'}. "
-            f"(Its rotational KE never exceeds {fmt_pct(rot_share[m])} of K₀ at 1e-10 s.)")
-    w(" ".join(parts))
+        parts.append(f"`{m}`: K_end at 1e-8 / 1e-9 s is {kend[(m, 1e-8)] / kend[(m, REF_DT)]:.3g}× / "
+                     f"{kend[(m, 1e-9)] / kend[(m, REF_DT)]:.3g}× that at 1e-10 s; largest budget difference from "
+                     f"1e-10 s {fmt_pct(worst(conv[(m, 1e-8)], 'k0'))} (1e-8 s), {fmt_pct(worst(conv[(m, 1e-9)], 'k0'))} "
+                     f"(1e-9 s); criterion 1 met at 1e-9/1e-8 s: {yn[passes(conv[(m, 1e-9)])[0]]}/"
+                     f"{yn[passes(conv[(m, 1e-8)])[0]]}, criterion 2: {yn[passes(conv[(m, 1e-9)])[1]]}/"
+                     f"{yn[passes(conv[(m, 1e-8)])[1]]}.")
+    w("**Time step, each model against its own 1e-10 s run (3 t*).** " + " ".join(parts))
     w("")
-    for crit, name in ((0, "strict criterion 1"), (1, "budget criterion 2")):
-        ok = sorted((cost(m, dt), m, dt) for m in MODELS for dt in DTS
-                    if (m, dt) != STUDY_REF and passes(vs_study[(m, dt)])[crit])
-        if ok:
-            c0, m0, dt0 = ok[0]
-            w(f"Against the study's setup (cdt, 1e-10 s; {cost(*STUDY_REF):.1f} CPU s) by the {name}: runs that "
-              f"reproduce it — " + ", ".join(f"`{m}` at {dt:g} s ({c:.1f} CPU s)" for c, m, dt in ok)
-              + f"; the cheapest is `{m0}` at Δt = {dt0:g} s, {cost(*STUDY_REF) / c0:.0f}× cheaper.")
+    # 2. is 1e-10 converged?
+    if finer:
+        parts = []
+        for m in finer:
+            c = fine_cmp[(m, 1e-10)]
+            k10 = runs[(m, 1e-10)]["energy"]["kinetic_energy"][nf - 1]
+            k11 = finer[m]["energy"]["kinetic_energy"][nf - 1]
+            parts.append(f"`{m}` at 1e-10 s differs from 1e-11 s by at most {rd(c['tot'], 'rel')} in total KE "
+                         f"(translational {rd(c['tr'], 'rel')}, rotational {rd(c['rot'], 'rel')}; budget "
+                         f"{fmt_pct(worst(c, 'k0'))} of K₀); K at t/t* = {tcol(nf - 1)} is {k10 / k11:.3g}× the 1e-11 s "
+                         f"value; criterion 1: {yn[passes(c)[0]]}, 1b: {yn[passes(c)[2]]}, "
+                         f"criterion 2: {yn[passes(c)[1]]}.")
+        if "cdt" in finer and "cdt_noreverse" in finer:
+            c = vs_fine_cdt[("cdt_noreverse", 1e-11)]
+            parts.append(f"At 1e-11 s `cdt` and `cdt_noreverse` agree within {rd(c['tot'], 'rel')} in total KE and "
+                         f"{rd(c['tr'], 'rel')} in translational KE (rotational {rd(c['rot'], 'rel')}).")
+        w(f"**Is 1e-10 s converged? (1e-11 s over t/t* = {APPROACH_TSTAR:.1f}–{tcol(nf - 1)}.)** " + " ".join(parts))
+        w("")
+    # 3. the cheapest run that reproduces the reference(s)
+    refs = [("the study's setup, `cdt` at 1e-10 s, over the 3 t* window", vs_study, STUDY_REF)]
+    if vs_fine_cdt:
+        refs.append((f"`cdt` at 1e-11 s over t/t* = {APPROACH_TSTAR:.1f}–{tcol(nf - 1)}", vs_fine_cdt, ("cdt", 1e-11)))
+    for title, table, refkey in refs:
+        parts = []
+        for crit, cname in ((0, "criterion 1"), (2, "criterion 1b"), (1, "criterion 2")):
+            ok = sorted((cost(m, dt), m, dt) for (m, dt), c in table.items() if (m, dt) != refkey and passes(c)[crit])
+            if ok:
+                parts.append(f"by {cname} " + ", ".join(f"`{m}` at {dt:g} s ({c:.1f} CPU s{' for 1 t*' if dt == 1e-11 else ''})"
+                                                        for c, m, dt in ok)
+                             + f" — cheapest `{ok[0][1]}` at {ok[0][2]:g} s")
+            else:
+                parts.append(f"by {cname} no run")
+        w(f"**Runs that reproduce {title}** (cheapest first): " + "; ".join(parts) + ".")
+        w("")
+    # in short: the headline numbers, phrased from the measured values and the criteria
+    if vs_fine_cdt and "cdt_noreverse" in finer:
+        kf = finer["cdt"]["energy"]["kinetic_energy"][nf - 1]
+
+        def kx(m, dt):
+            return (finer[m] if dt == 1e-11 else runs[(m, dt)])["energy"]["kinetic_energy"][nf - 1] / kf
+
+        agree11 = passes(vs_fine_cdt[("cdt_noreverse", 1e-11)])[2]
+        txt = (f"**In short.** The time step matters for `cdt`: at 1e-8 s the front keeps {kx('cdt', 1e-8):.3g}× the "
+               f"kinetic energy after its impacts (t/t* = {tcol(nf - 1)}) that `cdt` keeps at 1e-11 s, at 1e-9 s "
+               f"{kx('cdt', 1e-9):.3g}×, and even at the study's 1e-10 s {kx('cdt', 1e-10):.3g}×. ")
+        if agree11:
+            txt += (f"At 1e-11 s `cdt` and `cdt_noreverse` give the same translational and total KE within "
+                    f"{100 * args.tol:g} %, so `cdt`'s excess at larger Δt is a time-step effect, and "
+                    f"`cdt_noreverse` approaches the same limit with a much smaller error "
+                    f"({kx('cdt_noreverse', 1e-8):.3g}× at 1e-8 s, {kx('cdt_noreverse', 1e-9):.3g}× at 1e-9 s, "
+                    f"{kx('cdt_noreverse', 1e-10):.3g}× at 1e-10 s). ")
         else:
-            w(f"Against the study's setup (cdt, 1e-10 s) by the {name}: no other run reproduces it.")
+            txt += "At 1e-11 s `cdt` and `cdt_noreverse` still differ by more than the criterion. "
+        ok2 = sorted((cost(m, dt), m, dt) for (m, dt), c in vs_fine_cdt.items() if passes(c)[1])
+        ok1b = sorted((cost(m, dt), m, dt) for (m, dt), c in vs_fine_cdt.items() if passes(c)[2])
+        if ok2:
+            c0, m0, dt0 = ok2[0]
+            txt += (f"For the energy budget (criterion 2) the cheapest run that reproduces the converged transfers is "
+                    f"`{m0}` at Δt = {dt0:g} s ({fmt_pct(worst(vs_fine_cdt[(m0, dt0)], 'k0'))} of K₀ at most, "
+                    f"{cost(*STUDY_REF) / c0:.0f}× cheaper than the study's `cdt` at 1e-10 s, which itself is off by "
+                    f"{fmt_pct(worst(vs_fine_cdt[STUDY_REF], 'k0'))}). ")
+        else:
+            txt += "No run reproduces the converged energy budget within criterion 2. "
+        if ok1b:
+            c0, m0, dt0 = ok1b[0]
+            txt += (f"To get the kinetic energy left after impact within {100 * args.tol:g} % (criterion 1b) the "
+                    f"cheapest run is `{m0}` at Δt = {dt0:g} s ({c0:.1f} CPU s"
+                    + (f" for {nf8 * 1e-8 / tstar:.3g} t*" if dt0 == 1e-11 else " for the 3 t* window") + ").")
+        else:
+            txt += f"No run reproduces the post-impact kinetic energy within {100 * args.tol:g} % (criterion 1b)."
+        w(txt)
         w("")
-    for m in finer:
-        p10, p8 = passes(fine_cmp[(m, 1e-10)]), passes(fine_cmp[(m, 1e-8)])
-        w(f"Finer check, `{m}` against its own 1e-11 s run over t/t* = {APPROACH_TSTAR:.1f}–{tcol(nf - 1)}: "
-          f"1e-10 s differs by at most {fmt_pct(worst(fine_cmp[(m, 1e-10)], 'rel'))} (rel) / "
-          f"{fmt_pct(worst(fine_cmp[(m, 1e-10)], 'k0'))} of K₀, meeting criterion 1: {'yes' if p10[0] else 'no'}, "
-          f"criterion 2: {'yes' if p10[1] else 'no'}; 1e-8 s differs by {fmt_pct(worst(fine_cmp[(m, 1e-8)], 'rel'))} / "
-          f"{fmt_pct(worst(fine_cmp[(m, 1e-8)], 'k0'))} (criterion 1: {'yes' if p8[0] else 'no'}, "
-          f"criterion 2: {'yes' if p8[1] else 'no'}).")
-        w("")
-    c9 = passes(conv[("cdt", 1e-9)])
-    if "cdt" not in finer and (not c9[0] or not c9[1]):
-        w(f"Caveat: the reference itself is only as converged as cdt's change from 1e-9 to 1e-10 s shows "
-          f"({fmt_pct(worst(conv[('cdt', 1e-9)], 'rel'))} rel, {fmt_pct(worst(conv[('cdt', 1e-9)], 'k0'))} of K₀), "
-          f"which does not meet " + ("either criterion" if not (c9[0] or c9[1]) else
-                                    "criterion 1" if not c9[0] else "criterion 2")
-          + "; no run below 1e-10 s was made, so its convergence is not shown.")
-        w("")
+    w(f"Costs: a 1e-10 s run is {cost('cdt', 1e-10) / cost('cdt', 1e-8):.0f}× (cdt), "
+      f"{cost('cdt_noreverse', 1e-10) / cost('cdt_noreverse', 1e-8):.0f}× (cdt_noreverse) the CPU time of the 1e-8 s run; "
+      f"a 1e-9 s run {cost('cdt', 1e-9) / cost('cdt', 1e-8):.0f}×.")
+    w("")
     with open(args.results, "w") as f:
         f.write("\n".join(L))
     log(f"wrote {args.results} and {args.plot}; total {total_seconds / 60:.1f} min")

@@ -15,7 +15,7 @@ interactions:
   # particle-particle rolling friction is off: the study did not use it in any result
   - {pair: particle-particle, restitution: 0.9, friction: 0.3, rolling_friction: 0.0, cohesion_energy_density: 1.0e5}
   - {pair: particle-wall,     restitution: 0.1, friction: 5000.0, rolling_friction: 5000.0, cohesion_energy_density: 1.0e5}
-models: {normal: hertz, tangential: history, rolling: cdt, cohesion: sjkr}
+models: {normal: hertz, tangential: history, rolling: cdt_noreverse, cohesion: sjkr}   # see ../sp-sw/README.md: measured time-step study
 particles:
   count: 6050
   radius: 1.0e-4               # m
