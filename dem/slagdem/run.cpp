@@ -48,7 +48,7 @@ class Runner {
   // Writes the outputs of the current step that the schedule asks for.
   void outputs(io::OutputSchedule& sch, bool last) {
     const std::int64_t k = s_.step_count;
-    const double ke = s_.energies().total();
+    const double ke = s_.last_step_energies().total();
     if (ke > sch.max_kinetic_energy) {
       sch.max_kinetic_energy = ke;
       sch.max_kinetic_energy_time = s_.time;

@@ -213,6 +213,7 @@ void System::set_particles(Particles p) {
     p.set_mass(i, case_.materials[static_cast<std::size_t>(p.material[i])].density);
   p_ = std::move(p);
   need_rebuild_ = true;
+  stepped_ = false;
 }
 
 Vec3 System::body_force(double m, const Vec3& x) const {
@@ -305,10 +306,16 @@ void System::check_build_distance_and_integrate_first_half() {
 void System::integrate_second_half() {
   const double h = 0.5 * dt;
   const std::size_t n = p_.size();
+  Energies e;
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
     p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+    // the same expressions, in the same order, as energies()
+    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
+    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
   }
+  step_energies_ = e;
+  stepped_ = true;
 }
 
 void System::report_nan() const {

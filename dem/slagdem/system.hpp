@@ -74,6 +74,9 @@ class System {
   }
 
   Energies energies() const;
+  // The kinetic energies at the end of the last step(), summed during its final half kick
+  // (bitwise equal to energies() then); energies() before the first step.
+  Energies last_step_energies() const { return stepped_ ? step_energies_ : energies(); }
   Vec3 momentum() const;
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
@@ -123,6 +126,8 @@ class System {
   std::unique_ptr<ForceEngine> engine_;
   double max_disp2_ = 0.0;
   bool need_rebuild_ = true;
+  bool stepped_ = false;
+  Energies step_energies_;
 };
 
 }  // namespace slagdem

@@ -719,11 +719,11 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
     extra_vals.push_back(v);
   }
   std::string csv = "group,metric,unit";
-  for (const std::string& l : labels) csv += "," + csvq(l);
+  for (const std::string& l : labels) csv.append(",").append(csvq(l));
   csv += ",description\n";
   std::string table = "| metric | unit |";
   std::string rule = "|---|---|";
-  for (const std::string& l : labels) table += " " + l + " |", rule += "---:|";
+  for (const std::string& l : labels) table.append(" ").append(l).append(" |"), rule += "---:|";
   table += "\n" + rule + "\n";
   std::string group;
   auto row = [&](const Metric& m, const std::vector<std::string>& cells, const std::vector<double>& raw) {
@@ -732,11 +732,11 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
       table += fmt::format("| **{}** | |{}\n", group, std::string(labels.size(), '|'));
     }
     table += fmt::format("| {} | {} |", m.key, m.unit);
-    for (const std::string& c : cells) table += " " + c + " |";
+    for (const std::string& c : cells) table.append(" ").append(c).append(" |");
     table += "\n";
     csv += fmt::format("{},{},{}", m.group, m.key, m.unit);
-    for (double v : raw) csv += "," + csvnum(v);
-    csv += "," + csvq(m.description) + "\n";
+    for (double v : raw) csv.append(",").append(csvnum(v));
+    csv.append(",").append(csvq(m.description)).append("\n");
   };
   for (const std::string& k : keys) {
     std::vector<std::string> cells;

@@ -3,8 +3,8 @@
 //   M_r = mu_r (k_n delta) R* w_r/|w_r|, then its component along n removed;
 //   torque -M_r on i, +M_r on j. The force is the elastic normal force only; against a wall
 //   R* = R_i. Note: LIGGGHTS normalises by the full |w_r| before removing the normal part, so
-//   a spin component about n shortens the torque; slagdem does the same (this differs from
-//   normalising the tangential part, which README: Physics prints, only when w_r has a normal part).
+//   a spin component about n shortens the torque; slagdem does the same. Normalising the tangential
+//   part instead would differ only when w_r has a component along n.
 // See Ai et al., Powder Technol. 206 (2011) 269 (model A).
 #pragma once
 
