@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, runs the four body-force regimes on their
-# slice cases and plots K* against t/t* (normalised by the NSP-NSW maximum) and a top view of
-# each regime's particles coloured by speed.
+# slice cases, analyses their wall layers and writes a report with K* against t/t* (normalised by
+# the NSP-NSW maximum), a top view of each regime's particles coloured by speed, a close-up of the
+# wall layer, radial profiles and impact histograms.
 #   tools/main_job.sh [--tstar X]     (default: the cases' own end, t/t* = 100)
-# Runs go to runs/body-force/<regime>-slice/, figures and their CSVs to results/.
-# Run it again after an interruption: finished runs are kept, stopped ones are resumed.
+# Runs go to runs/body-force/<regime>-slice/, the report, figures and their CSVs to results/.
+# Run it again after an interruption: finished runs are kept, stopped ones are resumed
+# (delete runs/ to start over, e.g. after changing a case).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TSTAR=""
@@ -17,7 +19,6 @@ done
 tools/install-deps.sh
 tools/build.sh
 SLAGDEM=build/dem/slagdem
-PY=/usr/bin/python3
 REGIMES=(nsp-nsw nsp-sw sp-nsw sp-sw)
 mkdir -p runs/body-force results
 
@@ -36,12 +37,19 @@ run_one() {
 export -f run_one
 export SLAGDEM TSTAR
 start=$(date +%s)
-printf '%s\n' "${REGIMES[@]}" | xargs -P "$(nproc)" -I{} bash -c 'run_one {} 2>&1 | sed -u "s/^/[{}] /"'
+status=0
+printf '%s\n' "${REGIMES[@]}" | xargs -P "$(nproc)" -I{} bash -c 'set -o pipefail; run_one {} 2>&1 | sed -u "s/^/[{}] /"' || status=$?
 echo "main_job: the four slice runs took $(( $(date +%s) - start )) s"
 
-dirs=(); for r in "${REGIMES[@]}"; do dirs+=("runs/body-force/$r-slice"); done
-$PY tools/plots/plot_energy.py "${dirs[@]}" --labels "${REGIMES[@]^^}" --reference NSP-NSW \
-    --out results/k_star.png --csv results/k_star.csv
-$PY tools/plots/plot_topview.py "${dirs[@]}" --labels "${REGIMES[@]^^}" \
-    --out results/topview.png --csv results/topview.csv
-echo "main_job: figures in results/k_star.png and results/topview.png"
+# plot the runs that finished; a run that stopped is named and the job fails at the end
+dirs=(); labels=()
+for r in "${REGIMES[@]}"; do
+  if [ -f "runs/body-force/$r-slice/summary.json" ]; then dirs+=("runs/body-force/$r-slice"); labels+=("${r^^}")
+  else echo "main_job: $r did not finish (see runs/body-force/$r-slice); left out of the figures" >&2; status=1; fi
+done
+[ ${#dirs[@]} -gt 0 ] || exit 1
+# wall-layer analysis of each run and the side-by-side report with its figures
+"$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out results
+echo "main_job: report in results/report.md; figures results/k_star.png, results/topview.png, results/wall_patch.png,"
+echo "          results/profiles.png, results/impacts.png (each with the CSV of its numbers)"
+exit $status

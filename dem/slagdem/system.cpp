@@ -18,14 +18,23 @@ using contact::ContactResult;
 [[noreturn]] void overlap_fault(const System& s, std::size_t i, std::int64_t other_id, double delta,
                                 double r) {
   const Particles& p = s.particles();
+  const Case& c = s.config();
+  double max_mu_r = 0.0;
+  for (const Interaction& in : c.interactions) max_mu_r = std::max(max_mu_r, in.rolling_friction);
+  const std::string hint =
+      (c.models.rolling == "cdt" && max_mu_r > 1.0)
+          ? fmt::format(" With rolling friction mu_r = {:g} the cdt torque reverses a particle's spin every step at "
+                        "this time step and pumps energy into the contacts: use models.rolling: cdt_noreverse, or a "
+                        "time step of 1e-10 s.", max_mu_r)
+          : std::string();
   throw SimulationError(fmt::format(
       "excessive overlap at step {} (t = {:.9g} s): particle {} at ({:.6g}, {:.6g}, {:.6g}) m overlaps {} "
       "by {:.4g} m = {:.3g} R (limit {} R). The contact is too stiff for the time step or the particles "
-      "hit too fast: reduce time.dt (now {:.3g} s) or check the case's forces.",
+      "hit too fast: reduce time.dt (now {:.3g} s) or check the case's forces.{}",
       s.step_count, s.time, p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(),
       other_id < 0 ? std::string(other_id == -1 ? "the cylinder wall" : "a plane wall")
                    : fmt::format("particle {}", other_id),
-      delta, delta / r, s.config().guards.max_overlap_fraction, s.dt));
+      delta, delta / r, c.guards.max_overlap_fraction, s.dt, hint));
 }
 
 template <class M>

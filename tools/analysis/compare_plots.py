@@ -106,8 +106,9 @@ def plot_k_star(runs, out, k_ref, ref_label):
             t_eq, t_end, mean, std = p[2], p[3], p[4], p[5]
             c = line.get_color()
             lo = max(mean - std, mean * 1e-3) if log else mean - std
-            ax.fill_between([t_eq, t_end], [lo, lo], [mean + std, mean + std], color=c, alpha=0.18, lw=0)
-            ax.plot([t_eq, t_end], [mean, mean], ls="--", color=c, lw=1.2)
+            ax.fill_between([t_eq, t_end], [lo, lo], [mean + std, mean + std], color=c, alpha=0.25, lw=0, zorder=4)
+            ax.plot([t_eq, t_end], [mean, mean], ls="--", color="k", lw=1.1, zorder=5)
+            ax.plot([t_eq], [mean], marker="o", ms=6, mfc=c, mec="k", zorder=6)
             ax.axvline(t_eq, ls=":", color=c, lw=1.0)
             ax.annotate(f"t_eq = {t_eq:.3g}", (t_eq, mean), textcoords="offset points", xytext=(3, 6),
                         fontsize=7, color=c)
@@ -116,7 +117,8 @@ def plot_k_star(runs, out, k_ref, ref_label):
         ax.set_ylim(bottom=0.7 * max(positive.min(), 1e-12 * positive.max()))
     ax.set_xlabel("t/t*")
     ax.set_ylabel("K* = K / K_ref")
-    ax.set_title(f"K*, K_ref = max K of {ref_label} = {k_ref:.3g} J; dashed: plateau (band ± std)", fontsize=9)
+    ax.set_title(f"K*, K_ref = max K of {ref_label} = {k_ref:.3g} J; plateaus: dot at t_eq, dashed mean, band ± std",
+                 fontsize=9)
     ax.grid(True, alpha=0.35)
     ax.legend(fontsize=8)
     fig.savefig(os.path.join(out, "k_star.png"), dpi=150)
@@ -206,7 +208,6 @@ def sphere_mesh(n=10):
 
 
 def plot_wall_patch(runs, out, width_d):
-    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
     d = runs[0].d
     width = width_d * d
     height = min(min(r.z_max - r.z_min for r in runs), 0.5 * width)
@@ -215,34 +216,39 @@ def plot_wall_patch(runs, out, width_d):
     cmap = plt.get_cmap("plasma")
     ncols = 2 if len(runs) > 1 else 1
     nrows = math.ceil(len(runs) / ncols)
-    fig = plt.figure(figsize=(6.0 * ncols, 4.6 * nrows))
+    fig = plt.figure(figsize=(6.2 * ncols + 0.8, 4.0 * nrows))
     sx, sy, sz = sphere_mesh(10)
     rows = []
     for k, r in enumerate(runs):
-        ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
+        ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d", computed_zorder=False)
         theta0, idx, u, z = patch_particles(r, width, height)
         s = r.state["s"][idx]
         rad = r.state["radius"][idx]
         # wall: the floor s = 0
         uu, zz = np.meshgrid([-0.5e3 * width, 0.5e3 * width], [0, 1e3 * height])
         ax.plot_surface(uu, zz, np.zeros_like(uu), color="0.6", alpha=0.35, lw=0, shade=False)
-        order = np.argsort(-s)  # far from the wall first
+        # painter's order: the floor, then the spheres from the farthest to the nearest to the eye
+        elev, azim = np.radians(28.0), np.radians(-62.0)
+        eye = np.array([np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)])
+        order = np.argsort(u * eye[0] + z * eye[1] + s * eye[2], kind="stable")
         for j in order:
             c = cmap(norm(s[j] / d))
             ax.plot_surface(1e3 * (u[j] + rad[j] * sx), 1e3 * (z[j] + rad[j] * sy), 1e3 * (s[j] + rad[j] * sz),
                             color=c, lw=0, shade=True, antialiased=False)
             rows.append((r.label, int(r.state["id"][idx[j]]), u[j], z[j], s[j], rad[j], s[j] / d, theta0))
-        ax.set_xlim(-0.5e3 * width, 0.5e3 * width)
-        ax.set_ylim(0, 1e3 * height)
-        ax.set_zlim(0, 1e3 * smax)
-        ax.set_box_aspect((width, height, smax))
+        ax.set_xlim(-0.5e3 * width - 1e3 * r.d / 2, 0.5e3 * width + 1e3 * r.d / 2)  # whole spheres at the edges
+        ax.set_ylim(-1e3 * r.d / 2, 1e3 * (height + r.d / 2))
+        ax.set_zlim(0, 1e3 * (smax + r.d / 2))
+        ax.set_box_aspect((width + r.d, height + r.d, smax + r.d / 2), zoom=1.15)
         ax.view_init(elev=28, azim=-62)
         ax.set_xlabel("along the wall, R_c Δθ [mm]", fontsize=7)
         ax.set_ylabel("z [mm]", fontsize=7)
         ax.set_zlabel("distance from the wall [mm]", fontsize=7)
         ax.tick_params(labelsize=6)
         ax.set_title(f"{r.label}: {idx.size} particles, θ0 = {math.degrees(theta0):.0f}°", fontsize=9)
-    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=fig.axes, shrink=0.6, label="s / d (distance from the wall)")
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95, wspace=0.0, hspace=0.08)
+    cax = fig.add_axes([0.92, 0.2, 0.015, 0.6])
+    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), cax=cax, label="s / d (distance from the wall)")
     fig.savefig(os.path.join(out, "wall_patch.png"), dpi=150)
     plt.close(fig)
     write_csv(os.path.join(out, "wall_patch.csv"), ["label", "id", "u", "z", "s", "radius", "s_over_d", "theta0"], rows)

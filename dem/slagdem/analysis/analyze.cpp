@@ -330,8 +330,9 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
 
   r.energy = read_energy((dir / "energy.csv").string());
   if (r.t_star > 0.0 && !r.energy.k.empty()) {
-    std::vector<double> t(r.energy.time.size());
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = r.energy.time[i] / r.t_star;
+    std::vector<double> t(r.energy.time.size());  // the run's own t/t* column, as the K* plot uses
+    for (std::size_t i = 0; i < t.size(); ++i)
+      t[i] = std::isfinite(r.energy.t_over_tstar[i]) ? r.energy.t_over_tstar[i] : r.energy.time[i] / r.t_star;
     r.eq = detect_equilibrium(t, r.energy.k, eo);
   } else {
     r.eq.reason = r.energy.k.empty() ? "no energy.csv" : "no t* (the case has no swirl body force)";
@@ -606,8 +607,8 @@ struct FigureInfo {
 
 const std::vector<FigureInfo>& figures() {
   static const std::vector<FigureInfo> f = {
-      {"k_star.png", "K* = K / K_ref against t/t*, every run, K_ref the largest K of the reference run; dashed: the detected "
-                     "plateaus (from t_eq, mean, band: ± std)", {"k_star.csv", "k_star_plateaus.csv"}},
+      {"k_star.png", "K* = K / K_ref against t/t*, every run, K_ref the largest K of the reference run; the detected "
+                     "plateaus: a dot at t_eq, dashed: their mean, band: ± std", {"k_star.csv", "k_star_plateaus.csv"}},
       {"topview.png", "top views of the analysed states (along the axis), particles to scale, coloured by |v| on one scale",
        {"topview.csv"}},
       {"wall_patch.png", "perspective close-up of a patch of the wall layer (a 2 mm wide strip of the wall, the whole periodic "

@@ -95,15 +95,19 @@ Particles read_particle_file(const std::string& path, const Case& c) {
       for (const auto& mm : c.materials) names += (names.empty() ? "" : ", ") + mm.name;
       throw fail(12, fmt::format("material '{}' is not a material of the case ({})", cells[11], names));
     }
+    // a particle may touch the wall (a saved state has wall contacts), but not overlap it by more
+    // than the overlap guard allows
     const double rho = std::hypot(vals[1], vals[2]);
-    if (rho + r > c.domain.cylinder_radius)
+    const double max_overlap = c.guards.max_overlap_fraction * r;
+    if (rho + r - c.domain.cylinder_radius > max_overlap)
       throw fail(2, fmt::format("particle {} at radius {:.6g} m with R = {:.3g} m is not inside the cylinder "
-                                "(domain.cylinder_radius = {:g} m)", id, rho, r, c.domain.cylinder_radius));
+                                "(domain.cylinder_radius = {:g} m; a wall overlap of at most {} R is allowed)",
+                                id, rho, r, c.domain.cylinder_radius, c.guards.max_overlap_fraction));
     double& z = vals[3];
     if (periodic) {
       z = c.domain.z_min + (z - c.domain.z_min) - lz * std::floor((z - c.domain.z_min) / lz);
       if (z >= c.domain.z_max) z = c.domain.z_min;
-    } else if (z - r < c.domain.z_min || z + r > c.domain.z_max) {
+    } else if (z - r < c.domain.z_min - max_overlap || z + r > c.domain.z_max + max_overlap) {
       throw fail(4, fmt::format("particle {} at z = {:.6g} m is not between the z walls [{:g}, {:g}] m", id, z,
                                 c.domain.z_min, c.domain.z_max));
     }
