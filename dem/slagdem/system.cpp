@@ -86,11 +86,13 @@ class ForceEngineImpl final : public ForceEngine {
         const double rsum = ri + p.radius[j];
         const double r2 = d.squaredNorm();
         if (r2 >= rsum * rsum) {
-          if constexpr (M::tangential_type::keep_after_separation) {
-            // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
-            for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
-          } else {
-            for (int m = 0; m < H; ++m) hist[m] = 0.0;
+          if (hist[kFlag] != 0.0) {  // the contact just ended (all slots are zero otherwise)
+            if constexpr (M::tangential_type::keep_after_separation) {
+              // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
+              for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
+            } else {
+              for (int m = 0; m < H; ++m) hist[m] = 0.0;
+            }
           }
           continue;
         }
@@ -223,16 +225,6 @@ void System::set_particles(Particles p) {
   p_ = std::move(p);
   need_rebuild_ = true;
   stepped_ = false;
-}
-
-Vec3 System::body_force(double m, const Vec3& x) const {
-  const BodyForce& b = case_.body_force;
-  if (b.type != BodyForceType::swirl) return Vec3::Zero();
-  const double rho2 = x.x() * x.x() + x.y() * x.y();
-  if (rho2 >= b.cutoff_radius * b.cutoff_radius) return Vec3::Zero();
-  // F = m w^2 rho (e_rho + a e_theta) = m w^2 (x - a y, y + a x, 0)   (study eqs. 10-11)
-  const double k = m * b.omega * b.omega;
-  return Vec3(k * (x.x() - b.tangential_ratio * x.y()), k * (x.y() + b.tangential_ratio * x.x()), 0.0);
 }
 
 void System::setup() {

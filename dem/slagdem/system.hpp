@@ -103,8 +103,16 @@ class System {
   // particles: used on restart, gives the same list as the run that wrote the checkpoint.
   void rebuild_from_build_positions(const NeighborList::Saved& history);
 
-  // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`).
-  Vec3 body_force(double m, const Vec3& x) const;
+  // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`):
+  // F = m w^2 rho (e_rho + a e_theta) = m w^2 (x - a y, y + a x, 0) for rho < r'.
+  Vec3 body_force(double m, const Vec3& x) const {
+    const BodyForce& b = case_.body_force;
+    if (b.type != BodyForceType::swirl) return Vec3::Zero();
+    const double rho2 = x.x() * x.x() + x.y() * x.y();
+    if (rho2 >= b.cutoff_radius * b.cutoff_radius) return Vec3::Zero();
+    const double k = m * b.omega * b.omega;
+    return Vec3(k * (x.x() - b.tangential_ratio * x.y()), k * (x.y() + b.tangential_ratio * x.x()), 0.0);
+  }
 
   std::vector<WallImpact> impacts;  // first wall contacts, in the order they happened
 
