@@ -7,3 +7,14 @@ foreach(group BadInput Check SliceRuns Restart)
     ENVIRONMENT "SLAGDEM=$<TARGET_FILE:slagdem>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
     LABELS cli TIMEOUT 900)
 endforeach()
+
+# the VTK read-back check itself: valid files pass, broken ones are rejected
+set(_vtk ${PROJECT_SOURCE_DIR}/tools/plots/test_data/vtk)
+add_test(NAME vtk_check_accepts_valid
+         COMMAND ${SLAGDEM_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plots/check_vtk.py ${_vtk}/particles.pvd --expect-count 5)
+foreach(bad broken_missing_file.pvd broken_nan.vtp broken_no_omega.vtp broken_truncated.vtp broken_truncated_binary.vtp)
+  add_test(NAME vtk_check_rejects_${bad}
+           COMMAND ${SLAGDEM_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plots/check_vtk.py ${_vtk}/${bad})
+  # passes only on check_vtk.py's own rejection line (a crash of the script would not match)
+  set_tests_properties(vtk_check_rejects_${bad} PROPERTIES PASS_REGULAR_EXPRESSION "(^|\n)FAIL ")
+endforeach()

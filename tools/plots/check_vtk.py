@@ -16,7 +16,7 @@ import numpy as np
 from vtk.util.numpy_support import vtk_to_numpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import slagdem_io as sio  # noqa: E402
+import vtp_io as sio  # noqa: E402
 
 
 def check_vtp(path, expect_count=None):

@@ -1,46 +1,13 @@
 #!/usr/bin/python3
 """Regenerate the tiny synthetic inputs in this folder (deterministic):
-  runs/<name>/{energy.csv,final_state.csv,summary.json}   four fake runs
   vtk/particles.pvd + vtk/particles/*.vtp                  valid: ascii and appended raw binary
   vtk/broken_*.vtp                                         invalid files check_vtk.py must reject"""
-import json
 import os
 import struct
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-N = 12  # particles per run
-
-
-def fake_run(name, seed, decay, peak):
-    d = os.path.join(HERE, "runs", name)
-    os.makedirs(d, exist_ok=True)
-    rng = np.random.default_rng(seed)
-    t_star, dt, steps = 0.05, 1e-5, 2000
-    tt = np.linspace(0.0, 2.0, 21)                             # t/t*
-    k = peak * (1 - np.exp(-tt / 0.1)) * np.exp(-decay * tt)   # rises, then decays by decades
-    k[0] = 0.0
-    with open(os.path.join(d, "energy.csv"), "w") as f:        # extra columns in a non-standard order
-        f.write("step,time,kinetic_energy_rotational,t_over_tstar,kinetic_energy,kinetic_energy_translational\n")
-        for i, (a, b) in enumerate(zip(tt, k)):
-            f.write(f"{i * 100},{a * t_star:.6g},{0.1 * b:.6g},{a:.6g},{b:.6g},{0.9 * b:.6g}\n")
-    r_wall = 0.02
-    rad = rng.uniform(2e-4, 6e-4, N)
-    phi = rng.uniform(0, 2 * np.pi, N)
-    rho = r_wall - rad - rng.uniform(0, 0.3, N) ** 2 * r_wall  # most of them near the wall
-    speed = rng.uniform(0, 1.5, N) * decay
-    with open(os.path.join(d, "final_state.csv"), "w") as f:
-        f.write("id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n")
-        for i in range(N):
-            x, y = rho[i] * np.cos(phi[i]), rho[i] * np.sin(phi[i])
-            vx, vy = -speed[i] * np.sin(phi[i]), speed[i] * np.cos(phi[i])
-            f.write(f"{i},{x:.5g},{y:.5g},{rng.uniform(0, 1e-3):.4g},{vx:.4g},{vy:.4g},0,0,0,{10 * i},"
-                    f"{rad[i]:.4g},particle\n")
-    summary = dict(name=name, particles=N, steps=steps, dt=dt, t_star=t_star,
-                   max_kinetic_energy=float(k.max()))
-    with open(os.path.join(d, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=2)
 
 
 def vtp_arrays(n, seed=3):
@@ -105,11 +72,6 @@ def write_binary_vtp(path, a):
 
 
 def main():
-    for i, (name, decay, peak) in enumerate([("nsp-nsw", 1.0, 2e-6), ("sp-nsw", 2.0, 1.5e-6),
-                                             ("nsp-sw", 3.0, 1.8e-6), ("sp-sw", 5.0, 1.2e-6)]):
-        fake_run(name, 10 + i, decay, peak)
-    with open(os.path.join(HERE, "runs", "sp-sw", "case.resolved.yaml"), "w") as f:
-        f.write("name: sp-sw\ndomain:\n  cylinder_radius: 0.021  # m\n  z_min: 0.0\n  z_max: 0.001\n")
     vdir = os.path.join(HERE, "vtk")
     os.makedirs(os.path.join(vdir, "particles"), exist_ok=True)
     a = vtp_arrays(5)
