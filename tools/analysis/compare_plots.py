@@ -32,8 +32,8 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "plots"))
-import slagdem_io as sio  # noqa: E402  (shared readers of tools/plots)
+sys.path.insert(0, HERE)
+import run_io as sio  # noqa: E402
 
 QUIET = False
 
