@@ -1,4 +1,5 @@
 #include "slagdem/analysis/metrics.hpp"
+#include "slagdem/neighbor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -202,73 +203,37 @@ ContactGraph find_contacts(const Snapshot& s, const Context& ctx, double tol) {
   g.touches_cylinder.assign(n, 0);
   g.plane_contacts.assign(n, 0);
   if (n == 0) return g;
+  // the DEM's own neighbour search (ids 1..n in snapshot order, so each pair comes as i < j),
+  // with a skin that reaches the tolerance; the exact contact test follows
+  Particles p;
+  p.resize(n, 0);
   double rmax = 0.0;
-  for (double r : s.radius) rmax = std::max(rmax, r);
-  const double cell = 2.0 * rmax * (1.0 + std::max(0.0, tol)) * 1.000001;
-  double ext = ctx.rc + rmax;
-  for (const Vec3& x : s.x) ext = std::max({ext, std::abs(x.x()) + rmax, std::abs(x.y()) + rmax});
-  const int nx = std::max(1, static_cast<int>(std::floor(2.0 * ext / cell)));
-  const double hx = 2.0 * ext / nx;
-  const double lz = ctx.lz();
-  double zlo = ctx.z_min, zhi = ctx.z_max;
-  if (!ctx.periodic)
-    for (const Vec3& x : s.x) zlo = std::min(zlo, x.z()), zhi = std::max(zhi, x.z());
-  const double zspan = ctx.periodic ? lz : std::max(zhi - zlo, cell);
-  const int nz = std::max(1, static_cast<int>(std::floor(zspan / cell)));
-  const double hz = zspan / nz;
-  auto zwrap = [&](double z) {
-    if (!ctx.periodic) return z - zlo;
-    double u = std::fmod(z - ctx.z_min, lz);
-    if (u < 0) u += lz;
-    return u;
-  };
-  std::vector<int> cx(n), cy(n), cz(n);
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * nx * nz + 1, 0), items(n);
-  auto cell_id = [&](int ix, int iy, int iz) {
-    return (static_cast<std::size_t>(iz) * nx + static_cast<std::size_t>(iy)) * nx + static_cast<std::size_t>(ix);
-  };
   for (std::size_t i = 0; i < n; ++i) {
-    cx[i] = std::clamp(static_cast<int>(std::floor((s.x[i].x() + ext) / hx)), 0, nx - 1);
-    cy[i] = std::clamp(static_cast<int>(std::floor((s.x[i].y() + ext) / hx)), 0, nx - 1);
-    cz[i] = std::clamp(static_cast<int>(std::floor(zwrap(s.x[i].z()) / hz)), 0, nz - 1);
-    ++start[cell_id(cx[i], cy[i], cz[i]) + 1];
+    p.id[i] = static_cast<std::int64_t>(i + 1);
+    p.x[i] = s.x[i];
+    p.radius[i] = s.radius[i];
+    rmax = std::max(rmax, s.radius[i]);
   }
-  for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) items[fill[cell_id(cx[i], cy[i], cz[i])]++] = static_cast<std::uint32_t>(i);
-  }
-  std::vector<int> zcells;
+  Geometry geo;
+  geo.cylinder_radius = ctx.rc;
+  geo.z_min = ctx.z_min;
+  geo.z_max = ctx.z_max;
+  geo.periodic_z = ctx.periodic;
+  NeighborList nl;
+  nl.build(p, geo, std::max(0.0, tol) * rmax, 0, NeighborList::Saved{});
   for (std::size_t i = 0; i < n; ++i) {
-    zcells.clear();
-    if (ctx.periodic && nz < 3) {
-      for (int k = 0; k < nz; ++k) zcells.push_back(k);
-    } else {
-      for (int dz = -1; dz <= 1; ++dz) {
-        int k = cz[i] + dz;
-        if (ctx.periodic) k = (k + nz) % nz;
-        else if (k < 0 || k >= nz) continue;
-        zcells.push_back(k);
+    const double ri = s.radius[i];
+    for (std::uint32_t k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+      const std::uint32_t j = nl.neighbors[k];
+      Vec3 d = s.x[i] - s.x[j];
+      d.z() = ctx.wrap_dz(d.z());
+      const double reach = ri + s.radius[j] + tol * std::min(ri, s.radius[j]);
+      if (d.squaredNorm() < reach * reach) {
+        g.pairs.emplace_back(static_cast<std::uint32_t>(i), j);
+        ++g.pair_count[i];
+        ++g.pair_count[j];
       }
     }
-    const double ri = s.radius[i];
-    for (int kz : zcells)
-      for (int ky = std::max(0, cy[i] - 1); ky <= std::min(nx - 1, cy[i] + 1); ++ky)
-        for (int kx = std::max(0, cx[i] - 1); kx <= std::min(nx - 1, cx[i] + 1); ++kx) {
-          const std::size_t c = cell_id(kx, ky, kz);
-          for (std::uint32_t m = start[c]; m < start[c + 1]; ++m) {
-            const std::uint32_t j = items[m];
-            if (j <= i) continue;
-            Vec3 d = s.x[i] - s.x[j];
-            d.z() = ctx.wrap_dz(d.z());
-            const double reach = ri + s.radius[j] + tol * std::min(ri, s.radius[j]);
-            if (d.squaredNorm() < reach * reach) {
-              g.pairs.emplace_back(static_cast<std::uint32_t>(i), j);
-              ++g.pair_count[i];
-              ++g.pair_count[j];
-            }
-          }
-        }
     // walls: the same test as the DEM (dist < R)
     const double reach_w = ri * (1.0 + tol);
     if (ctx.rc - rho_of(s.x[i]) < reach_w) {
