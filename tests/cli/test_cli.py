@@ -143,8 +143,18 @@ class BadInput(unittest.TestCase):
         self.expect_error(t, [r"start\.csv:2:5:", r"finite"])
 
     def test_particle_file_outside(self):
-        t = self.particle_file_case(["1,0.01995,0,0.0005,0,0,0,0,0,0,1e-4,particle"])
+        t = self.particle_file_case(["1,0.01998,0,0.0005,0,0,0,0,0,0,1e-4,particle"])
         self.expect_error(t, [r"start\.csv:2:", r"not inside the cylinder"])
+
+    def test_particle_touching_the_wall_is_accepted(self):
+        # a saved state has wall contacts: an overlap of 0.2 R (below the 0.5 R guard) is valid
+        t = self.particle_file_case(["1,0.01992,0,0.0005,0,0,0,0,0,0,1e-4,particle"])
+        path = os.path.join(self.tmp, "touch.yaml")
+        with open(path, "w") as f:
+            f.write(t)
+        r = slagdem("check", path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("1 particles, valid", r.stdout)
 
     def test_existing_output_not_overwritten(self):
         out = os.path.join(self.tmp, "out")
