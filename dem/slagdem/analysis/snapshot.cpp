@@ -243,15 +243,10 @@ FrameRef nearest_frame(const std::vector<FrameRef>& frames, double target, bool 
 }
 
 Snapshot read_final_state(const std::string& path, const Case& c) {
-  Case relaxed = c;
-  relaxed.particles.count = -1;
-  // a particle touching the wall overlaps it: its sphere sticks out of the cylinder by the overlap
-  relaxed.domain.cylinder_radius = 2.0 * c.domain.cylinder_radius;
-  if (c.domain.z_boundary == ZBoundary::walls) {  // and so may a particle touching a z wall
-    relaxed.domain.z_min -= 4.0 * c.particles.radius;
-    relaxed.domain.z_max += 4.0 * c.particles.radius;
-  }
-  const Particles p = io::read_particle_file(path, relaxed);
+  // the particle-file reader accepts wall contacts (overlaps up to the run's overlap guard)
+  Case any_count = c;
+  any_count.particles.count = -1;
+  const Particles p = io::read_particle_file(path, any_count);
   Snapshot s;
   s.source = path;
   s.reserve(p.size());
