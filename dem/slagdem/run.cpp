@@ -35,7 +35,6 @@ std::int64_t steps_per_tstar(double every_tstar, double t_star, double dt) {
   return std::max<std::int64_t>(1, std::llround(every_tstar * t_star / dt));
 }
 
-std::string frame_name(std::int64_t step) { return fmt::format("particles/frame-{:012d}.vtp", step); }
 
 class Runner {
  public:
@@ -71,7 +70,7 @@ class Runner {
   }
 
   void write_frame() {
-    const std::string name = frame_name(s_.step_count);
+    const std::string name = io::frame_file(s_.step_count);
     if (!frames_.empty() && frames_.back().second == name) return;
     io::write_file_atomic(dir_ / name, io::particle_vtp(s_));
     frames_.emplace_back(s_.time, name);
@@ -281,11 +280,10 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
   }
   Runner r(s, c, dir, opts, end);
   for (const auto& e : fs::directory_iterator(dir / "particles")) {
-    const std::string stem = e.path().stem().string();
-    if (stem.rfind("frame-", 0) != 0) continue;
-    const std::int64_t st = std::stoll(stem.substr(6));
-    if (st > s.step_count) fs::remove(e.path());
-    else r.frames_.emplace_back(static_cast<double>(st) * c.time.dt, frame_name(st));
+    const std::optional<std::int64_t> st = io::frame_step(e.path());
+    if (!st) continue;
+    if (*st > s.step_count) fs::remove(e.path());
+    else r.frames_.emplace_back(static_cast<double>(*st) * c.time.dt, io::frame_file(*st));
   }
   std::sort(r.frames_.begin(), r.frames_.end());
   r.open_energy(false);

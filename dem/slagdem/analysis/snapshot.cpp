@@ -1,4 +1,5 @@
 #include "slagdem/analysis/snapshot.hpp"
+#include "slagdem/io/output.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -213,12 +214,10 @@ std::vector<FrameRef> list_frames(const std::string& run_dir, double dt) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("frame-", 0) != 0 || e.path().extension() != ".vtp") continue;
-    const std::string digits = name.substr(6, name.size() - 6 - 4);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    const std::optional<std::int64_t> step = io::frame_step(e.path());
+    if (!step) continue;
     FrameRef f;
-    f.step = std::stoll(digits);
+    f.step = *step;
     f.time = static_cast<double>(f.step) * dt;
     f.path = fs::absolute(e.path()).string();
     out.push_back(f);

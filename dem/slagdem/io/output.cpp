@@ -25,6 +25,18 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   if (ec) throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
 }
 
+std::string frame_file(std::int64_t step) { return fmt::format("particles/frame-{:012d}.vtp", step); }
+
+std::optional<std::int64_t> frame_step(const fs::path& file) {
+  const std::string name = file.filename().string();
+  if (name.rfind("frame-", 0) != 0 || file.extension() != ".vtp") return std::nullopt;
+  const std::string digits = name.substr(6, name.size() - 6 - 4);
+  if (digits.empty() || digits.size() > 18 ||
+      !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+    return std::nullopt;
+  return std::stoll(digits);
+}
+
 std::vector<std::uint32_t> id_order(const Particles& p) {
   std::vector<std::uint32_t> idx(p.size());
   std::iota(idx.begin(), idx.end(), 0u);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,11 @@ std::string energy_row(const System& s, double t_star);
 // id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall
 // (angle from the wall plane: 90 = head-on; wall: cylinder, z_min or z_max).
 std::string wall_impacts_csv(const System& s);
+
+// Frame files of a run folder: particles/frame-<step, 12 digits>.vtp
+std::string frame_file(std::int64_t step);  // path relative to the run folder
+// The step of a frame file's name, or nothing if the name is not a frame's.
+std::optional<std::int64_t> frame_step(const fs::path& file);
 
 // Indices of particles in id order.
 std::vector<std::uint32_t> id_order(const Particles& p);
