@@ -61,7 +61,8 @@ class Runner {
       if (frame_steps_ > 0 && k >= sch.next_frame) sch.next_frame = k + frame_steps_;
       write_frame();
     }
-    if ((ckpt_steps_ > 0 && k >= sch.next_checkpoint && k > 0) || last) {
+    if (k == 0) sch.next_checkpoint = ckpt_steps_;  // checkpoints at multiples of the interval
+    if ((ckpt_steps_ > 0 && k >= sch.next_checkpoint) || last) {
       if (ckpt_steps_ > 0 && k >= sch.next_checkpoint) sch.next_checkpoint = k + ckpt_steps_;
       energy_.flush();
       io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));

@@ -19,14 +19,17 @@ namespace {
 constexpr char kMagic[8] = {'S', 'L', 'G', 'D', 'C', 'K', 'P', 'T'};
 constexpr std::uint32_t kVersion = 2;
 
-std::uint64_t fnv1a(const std::string& s) {
+std::uint64_t fnv1a(const char* data, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : s) {
-    h ^= ch;
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(data[k]);
     h *= 1099511628211ull;
   }
   return h;
 }
+std::uint64_t fnv1a(const std::string& s) { return fnv1a(s.data(), s.size()); }
+
+constexpr std::size_t kHeaderSize = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
 
 struct Writer {
   std::string buf;
@@ -89,7 +92,7 @@ std::optional<std::string> payload_of(const fs::path& f, std::string& why) {
     why = e.what();
     return std::nullopt;
   }
-  const std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  const std::size_t head = kHeaderSize;
   if (all.size() < head + sizeof(std::uint64_t) || std::memcmp(all.data(), kMagic, sizeof kMagic) != 0) {
     why = "not a slagdem checkpoint or truncated header";
     return std::nullopt;
@@ -139,7 +142,11 @@ std::vector<fs::path> list_checkpoints(const fs::path& dir) {
 
 fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSchedule& sched) {
   const Particles& p = s.particles();
+  // one buffer for the whole file: header (payload size patched in below), payload, checksum
   Writer w;
+  w.buf.append(kMagic, sizeof kMagic);
+  w.put<std::uint32_t>(kVersion);
+  w.put<std::uint64_t>(0);
   w.put<std::int64_t>(s.step_count);
   w.put<double>(s.time);
   w.put<double>(s.dt);
@@ -165,20 +172,14 @@ fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSche
   w.put_vec(h.keys);
   w.put_vec(h.values);
 
-  std::string file;
-  file.append(kMagic, sizeof kMagic);
-  const std::uint32_t version = kVersion;
-  const std::uint64_t size = w.buf.size();
-  file.append(reinterpret_cast<const char*>(&version), sizeof version);
-  file.append(reinterpret_cast<const char*>(&size), sizeof size);
-  file += w.buf;
-  const std::uint64_t sum = fnv1a(w.buf);
-  file.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  const std::uint64_t size = w.buf.size() - kHeaderSize;
+  std::memcpy(w.buf.data() + sizeof kMagic + sizeof(std::uint32_t), &size, sizeof size);
+  w.put<std::uint64_t>(fnv1a(w.buf.data() + kHeaderSize, size));
 
   const fs::path cdir = dir / "checkpoints";
   fs::create_directories(cdir);
   const fs::path target = cdir / fmt::format("step-{:012d}.ckpt", s.step_count);
-  write_file_atomic(target, file);
+  write_file_atomic(target, w.buf);
   // keep the new one and the one before it
   std::vector<fs::path> all = list_checkpoints(dir);
   for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k]);
