@@ -40,19 +40,19 @@ void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_
   for (std::size_t i = 0; i < x.size(); ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void NeighborList::build(const Particles& p, const Geometry& g, double skin, int hist_size,
-                         const Saved& saved) {
+void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin,
+                         int hist_size, const Saved& saved) {
   history_size = hist_size;
   const std::size_t n = p.size();
   double rmax = 0.0;
   for (double r : p.radius) rmax = std::max(rmax, r);
-  grid.build(p.x, g, 2.0 * rmax + skin);
+  grid.build(x, g, 2.0 * rmax + skin);
 
   offsets.assign(n + 1, 0);
   neighbors.clear();
   const int zr = grid.nz == 1 ? 0 : 1;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = p.x[i];
+    const Vec3 xi = x[i];
     const double ri = p.radius[i];
     const std::int64_t idi = p.id[i];
     const int c = static_cast<int>(grid.cell_of[i]);
@@ -73,9 +73,9 @@ void NeighborList::build(const Particles& p, const Geometry& g, double skin, int
           for (std::uint32_t k = grid.cell_start[cc]; k < grid.cell_start[cc + 1]; ++k) {
             const std::uint32_t j = grid.cell_items[k];
             if (p.id[j] <= idi) continue;
-            const double ddx = xi.x() - p.x[j].x();
-            const double ddy = xi.y() - p.x[j].y();
-            const double ddz = g.wrap_dz(xi.z() - p.x[j].z());
+            const double ddx = xi.x() - x[j].x();
+            const double ddy = xi.y() - x[j].y();
+            const double ddz = g.wrap_dz(xi.z() - x[j].z());
             const double cut = ri + p.radius[j] + skin;
             if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) neighbors.push_back(j);
           }

@@ -42,10 +42,11 @@ class CellGrid {
 class NeighborList {
  public:
   struct Saved;
-  // Rebuilds the list for the particles' current positions: pairs closer than ri + rj + skin.
-  // Pairs found in `saved` (taken with save_history before any reordering of the particles)
-  // get their history back; all others start with zero history.
-  void build(const Particles& p, const Geometry& g, double skin, int history_size, const Saved& saved);
+  // Rebuilds the list for positions x (one per particle of p; radius and id from p): pairs
+  // closer than ri + rj + skin. Pairs found in `saved` (taken with save_history before any
+  // reordering of the particles) get their history back; all others start with zero history.
+  void build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin, int history_size,
+             const Saved& saved);
   std::size_t pair_count() const { return neighbors.size(); }
 
   std::vector<std::uint32_t> offsets;    // size n+1: pairs of particle i are [offsets[i], offsets[i+1])

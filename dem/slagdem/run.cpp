@@ -64,10 +64,15 @@ class Runner {
     if (k == 0) sch.next_checkpoint = ckpt_steps_;  // checkpoints at multiples of the interval
     if ((ckpt_steps_ > 0 && k >= sch.next_checkpoint) || last) {
       if (ckpt_steps_ > 0 && k >= sch.next_checkpoint) sch.next_checkpoint = k + ckpt_steps_;
-      energy_.flush();
-      io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
-      io::write_checkpoint(dir_, s_, sch);
+      checkpoint(sch);
     }
+  }
+
+  // A checkpoint and the outputs that must agree with it (energy rows so far, the impacts).
+  void checkpoint(const io::OutputSchedule& sch) {
+    energy_.flush();
+    io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
+    io::write_checkpoint(dir_, s_, sch);
   }
 
   void write_frame() {
@@ -91,9 +96,7 @@ class Runner {
       s_.step();
       outputs(sch, s_.step_count == end_step_);
       if (g_stop_signal != 0) {
-        energy_.flush();
-        io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
-        io::write_checkpoint(dir_, s_, sch);
+        checkpoint(sch);
         std::cerr << (tty ? "\n" : "")
                   << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "
                                  "slagdem restart {}\n", static_cast<int>(g_stop_signal), s_.step_count, dir_.string());
@@ -125,7 +128,7 @@ class Runner {
     const double left = done > 0.0 ? el / done * static_cast<double>(end_step_ - s_.step_count) : 0.0;
     const std::string line = fmt::format(
         "step {}/{}  t = {:.4e} s  t/t* = {:.3f}  K = {:.4e} J  {:.3e} particle-steps/s  left {}", s_.step_count,
-        end_step_, s_.time, d_.t_star > 0 ? s_.time / d_.t_star : 0.0, s_.energies().total(), rate,
+        end_step_, s_.time, d_.t_star > 0 ? s_.time / d_.t_star : 0.0, s_.last_step_energies().total(), rate,
         left >= 3600 ? fmt::format("{:.1f} h", left / 3600) : left >= 60 ? fmt::format("{:.1f} min", left / 60)
                                                                            : fmt::format("{:.0f} s", left));
     if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;

@@ -235,13 +235,14 @@ void System::setup() {
 void System::compute_forces() { engine_->compute(*this); }
 
 namespace {
-void find_wall_candidates(const Particles& p, const Geometry& g, double skin, std::vector<std::uint32_t>& cyl,
+void find_wall_candidates(const Particles& p, const std::vector<Vec3>& xs, const Geometry& g, double skin,
+                          std::vector<std::uint32_t>& cyl,
                           std::vector<std::uint32_t>& zmin, std::vector<std::uint32_t>& zmax) {
   cyl.clear();
   zmin.clear();
   zmax.clear();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.x[i];
+    const Vec3& x = xs[i];
     const double reach = g.cylinder_radius - p.radius[i] - skin;
     if (reach <= 0.0 || x.x() * x.x() + x.y() * x.y() > reach * reach) cyl.push_back(static_cast<std::uint32_t>(i));
     if (!g.periodic_z) {
@@ -279,13 +280,9 @@ void System::rebuild(bool allow_sort) {
 
 void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
   const double skin = case_.neighbor.skin;
-  // build from x_build (equal to x except on restart, where x may have moved since)
-  std::vector<Vec3> x_now;
-  x_now.swap(p_.x);
-  p_.x = p_.x_build;
-  nl_.build(p_, geom_, skin, engine_->history_size(), history);
-  find_wall_candidates(p_, geom_, skin, near_cylinder, near_zmin, near_zmax);
-  p_.x.swap(x_now);
+  // from x_build (equal to x except on restart, where x may have moved since)
+  nl_.build(p_, p_.x_build, geom_, skin, engine_->history_size(), history);
+  find_wall_candidates(p_, p_.x_build, geom_, skin, near_cylinder, near_zmin, near_zmax);
   need_rebuild_ = false;
   max_disp2_ = 0.0;
 }
@@ -311,9 +308,7 @@ void System::integrate_second_half() {
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
     p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-    // the same expressions, in the same order, as energies()
-    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
-    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
+    add_energies(i, e);  // as energies() sums them
   }
   step_energies_ = e;
   stepped_ = true;
@@ -353,10 +348,7 @@ void System::step() {
 
 Energies System::energies() const {
   Energies e;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
-    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
-  }
+  for (std::size_t i = 0; i < p_.size(); ++i) add_energies(i, e);
   return e;
 }
 

@@ -74,6 +74,11 @@ class System {
   }
 
   Energies energies() const;
+  // adds particle i's kinetic energies to e (the one expression both sums use)
+  void add_energies(std::size_t i, Energies& e) const {
+    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
+    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
+  }
   // The kinetic energies at the end of the last step(), summed during its final half kick
   // (bitwise equal to energies() then); energies() before the first step.
   Energies last_step_energies() const { return stepped_ ? step_energies_ : energies(); }

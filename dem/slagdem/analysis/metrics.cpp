@@ -220,7 +220,7 @@ ContactGraph find_contacts(const Snapshot& s, const Context& ctx, double tol) {
   geo.z_max = ctx.z_max;
   geo.periodic_z = ctx.periodic;
   NeighborList nl;
-  nl.build(p, geo, std::max(0.0, tol) * rmax, 0, NeighborList::Saved{});
+  nl.build(p, p.x, geo, std::max(0.0, tol) * rmax, 0, NeighborList::Saved{});
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = s.radius[i];
     for (std::uint32_t k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
