@@ -25,10 +25,6 @@ struct OutputSchedule {
   double max_kinetic_energy_time = 0.0;
 };
 
-struct CheckpointData {
-  OutputSchedule schedule;
-};
-
 // Writes DIR/checkpoints/step-<step>.ckpt and removes older ones except the previous one.
 std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const System& s,
                                        const OutputSchedule& sched);
