@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SLAGDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLAGDEM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(SLAGDEM_MPI "Build with MPI (Open MPI) for runs on several processes (mpirun -np K slagdem run ...); used when found" ON)
 option(SLAGDEM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(SLAGDEM_FUZZ "Build the libFuzzer targets in fuzz/ (clang++ only; everything is built with -fsanitize=fuzzer-no-link,address,undefined)" OFF)
 option(SLAGDEM_FUZZ_TESTS "Register the bounded fuzz runs as tests (they build fuzz/ with clang++ in a folder of their own)" ON)
@@ -33,6 +34,19 @@ endif()
 
 # Debian's python with matplotlib, numpy and vtk (never a user's virtualenv)
 set(SLAGDEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib, numpy and vtk")
+
+# MPI for the domain decomposition (dem/slagdem/parallel/): built in when found, else one process only
+set(SLAGDEM_WITH_MPI OFF)
+if(SLAGDEM_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(SLAGDEM_WITH_MPI ON)
+    message(STATUS "slagdem: MPI found (${MPIEXEC_EXECUTABLE}): runs on several processes are built in")
+  else()
+    message(WARNING "slagdem: MPI not found: slagdem is built for one process only (install libopenmpi-dev "
+                    "openmpi-bin, tools/install-deps.sh, or configure with -DSLAGDEM_MPI=OFF to silence this)")
+  endif()
+endif()
 
 add_subdirectory(dem)
 add_subdirectory(coupling)

@@ -11,7 +11,7 @@ case "$mode" in
   build)
     cxx=${SLAGDEM_FUZZ_CXX:-clang++}
     cmake -S "$src" -B "$dir" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLAGDEM_FUZZ=ON \
-          -DSLAGDEM_BUILD_TESTS=OFF -DSLAGDEM_BUILD_BENCHMARKS=OFF -DSLAGDEM_OPENFOAM=OFF > "$dir.configure.log" 2>&1 \
+          -DSLAGDEM_BUILD_TESTS=OFF -DSLAGDEM_BUILD_BENCHMARKS=OFF -DSLAGDEM_OPENFOAM=OFF -DSLAGDEM_MPI=OFF > "$dir.configure.log" 2>&1 \
       || { cat "$dir.configure.log"; exit 1; }
     cmake --build "$dir" -j"$(nproc)" --target fuzz_case_reader fuzz_particle_file
     ;;

@@ -13,6 +13,8 @@
 #include "slagdem/insertion.hpp"
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
+#include "slagdem/parallel/collective.hpp"
+#include "slagdem/parallel/comm.hpp"
 #include "slagdem/run.hpp"
 #include "slagdem/system.hpp"
 
@@ -40,9 +42,45 @@ int check(const std::string& path, const std::vector<std::string>& overrides) {
   return 0;
 }
 
+// Processes the launcher started (mpirun, srun), from its environment; 1 without one.
+int launched_processes() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(name)) return std::max(1, std::atoi(v));
+  return 1;
+}
+
+// A stream that drops everything (the messages of every process but the first).
+struct NullBuffer : std::streambuf {
+  int overflow(int c) override { return c; }
+};
+
+int slagdem_main(int argc, char** argv);
+
 }  // namespace
 
+// Under mpirun or srun every process runs this; `run` and `restart` share the work (the domain
+// decomposition), the other commands are done by the first process alone.
 int main(int argc, char** argv) {
+  if (!slagdem::parallel::built_with_mpi() && launched_processes() > 1) {
+    std::cerr << "slagdem: error: started as one of " << launched_processes()
+              << " processes, but this slagdem was built without MPI (configure with -DSLAGDEM_MPI=ON and Open MPI "
+                 "installed: tools/install-deps.sh)\n";
+    return 2;
+  }
+  slagdem::parallel::init(argc, argv);
+  const int status = slagdem_main(argc, argv);
+  slagdem::parallel::finalize();
+  return status;
+}
+
+namespace {
+
+int slagdem_main(int argc, char** argv) {
+  const slagdem::parallel::Comm& comm = slagdem::parallel::Comm::world();
+  NullBuffer null_buffer;
+  std::ostream null_stream(&null_buffer);
+  std::ostream& out = comm.root() ? std::cout : null_stream;
+  std::ostream& err = comm.root() ? std::cerr : null_stream;
   CLI::App app{"slagdem: DEM of char and ash particles thrown at the slag-covered wall of an entrained-flow gasifier"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "slagdem 0.1.0");
@@ -122,13 +160,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = app.exit(e, out, err);
     return code == 0 ? 0 : 2;
   }
 
+  // an error that every process met is reported once, by the first; one that a single process met
+  // while the others carry on (a fault in its part of the particles) ends them all
+  auto fail = [&](int status, const std::string& message) {
+    if (!comm.parallel() || !(*run || *rst) || slagdem::parallel::error_is_collective()) {
+      err << message;
+      return status;
+    }
+    std::cerr << "[process " << comm.rank() << " of " << comm.size() << "] " << message << std::flush;
+    comm.abort(status);
+  };
   try {
+    if (!*run && !*rst && comm.parallel() && !comm.root()) return 0;  // the first process does it alone
     if (*chk) return check(case_path, overrides);
-    if (*run) return slagdem::run_case(slagdem::io::read_case(case_path, overrides), out_dir, opts);
+    if (*run) {
+      slagdem::Case c;
+      slagdem::parallel::collective(comm, [&] { c = slagdem::io::read_case(case_path, overrides); });
+      return slagdem::run_case(c, out_dir, opts);
+    }
     if (*rst) {
       if (more_steps >= 0) opts.steps = more_steps;
       if (end_tstar >= 0) opts.end_tstar = end_tstar;
@@ -147,25 +200,21 @@ int main(int argc, char** argv) {
       return slagdem::analysis::compare_command(cmp_dirs, cmp);
     }
   } catch (const slagdem::io::InputError& e) {
-    std::cerr << "slagdem: error: " << e.what() << "\n";
-    return 2;
+    return fail(2, std::string("slagdem: error: ") + e.what() + "\n");
   } catch (const slagdem::InsertionError& e) {
-    std::cerr << "slagdem: error: " << e.what() << "\n";
-    return 2;
+    return fail(2, std::string("slagdem: error: ") + e.what() + "\n");
   } catch (const slagdem::SimulationError& e) {
-    std::cerr << "slagdem: physical fault: " << e.what() << "\n";
-    return 3;
+    return fail(3, std::string("slagdem: physical fault: ") + e.what() + "\n");
   } catch (const slagdem::io::OutputError& e) {
-    std::cerr << "slagdem: error: " << e.what() << "\n";
-    return 4;
+    return fail(4, std::string("slagdem: error: ") + e.what() + "\n");
   } catch (const std::bad_alloc&) {
-    std::cerr << "slagdem: error: out of memory: the case needs more memory than this machine gives (many particles, "
-                 "or a domain with very many neighbour cells: domain.cylinder_radius and the height against "
-                 "particles.radius + neighbor.skin)\n";
-    return 1;
+    return fail(1, "slagdem: error: out of memory: the case needs more memory than this machine gives (many particles, "
+                   "or a domain with very many neighbour cells: domain.cylinder_radius and the height against "
+                   "particles.radius + neighbor.skin)\n");
   } catch (const std::exception& e) {
-    std::cerr << "slagdem: error: " << e.what() << "\n";
-    return 1;
+    return fail(1, std::string("slagdem: error: ") + e.what() + "\n");
   }
   return 0;
 }
+
+}  // namespace

@@ -41,7 +41,7 @@ void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_
 }
 
 void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin,
-                         int hist_size, const Saved& saved) {
+                         int hist_size, const Saved& saved, std::size_t n_owned) {
   history_size = hist_size;
   const std::size_t n = p.size();
   double rmax = 0.0;
@@ -55,6 +55,7 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
     const Vec3 xi = x[i];
     const double ri = p.radius[i];
     const std::int64_t idi = p.id[i];
+    const bool ghost_i = i >= n_owned;
     const int c = static_cast<int>(grid.cell_of[i]);
     const int ix = c % grid.nx, iy = (c / grid.nx) % grid.ny, iz = c / (grid.nx * grid.ny);
     for (int dz = -zr; dz <= zr; ++dz) {
@@ -72,7 +73,7 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
           const std::size_t cc = static_cast<std::size_t>((jz * grid.ny + jy) * grid.nx + jx);
           for (std::uint32_t k = grid.cell_start[cc]; k < grid.cell_start[cc + 1]; ++k) {
             const std::uint32_t j = grid.cell_items[k];
-            if (p.id[j] <= idi) continue;
+            if (p.id[j] <= idi || (ghost_i && j >= n_owned)) continue;
             const double ddx = xi.x() - x[j].x();
             const double ddy = xi.y() - x[j].y();
             const double ddz = g.wrap_dz(xi.z() - x[j].z());

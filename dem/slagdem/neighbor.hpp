@@ -48,8 +48,10 @@ class NeighborList {
   // Rebuilds the list for positions x (one per particle of p; radius and id from p): pairs
   // closer than ri + rj + skin. Pairs found in `saved` (taken with save_history before any
   // reordering of the particles) get their history back; all others start with zero history.
+  // With n_owned < p.size(), particles from n_owned on are ghosts (copies of particles of other
+  // processes): pairs of two ghosts are not listed.
   void build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin, int history_size,
-             const Saved& saved);
+             const Saved& saved, std::size_t n_owned = static_cast<std::size_t>(-1));
   std::size_t pair_count() const { return neighbors.size(); }
 
   static constexpr std::uint32_t kNoSlot = 0xffffffffu;

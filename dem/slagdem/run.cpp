@@ -21,6 +21,9 @@
 #include "slagdem/io/checkpoint.hpp"
 #include "slagdem/io/output.hpp"
 #include "slagdem/io/particle_file.hpp"
+#include "slagdem/parallel/collective.hpp"
+#include "slagdem/parallel/domain.hpp"
+#include "slagdem/parallel/gather.hpp"
 #include "slagdem/system.hpp"
 
 namespace slagdem {
@@ -39,14 +42,35 @@ std::int64_t steps_per_tstar(double every_tstar, double t_star, double dt) {
 }
 
 
+// The processes of a run: one, or those of the system's domain decomposition.
+const parallel::Comm& comm_of(const System& s) {
+  return s.domain() != nullptr ? s.domain()->comm() : parallel::Comm::world();
+}
+
+// Runs the time loop and writes the outputs. With a domain decomposition every process runs it
+// in step; the outputs are gathered (parallel/gather.hpp) and written by the root, and an error
+// in writing them ends every process the same way (parallel::collective).
 class Runner {
  public:
   static constexpr std::int64_t kPollSteps = 256;
 
   Runner(System& s, const Case& c, fs::path dir, const RunOptions& opts, std::int64_t end_step)
-      : s_(s), c_(c), d_(derive(c)), dir_(std::move(dir)), opts_(opts), end_step_(end_step) {
+      : s_(s), c_(c), d_(derive(c)), dir_(std::move(dir)), opts_(opts), end_step_(end_step), comm_(comm_of(s)) {
     frame_steps_ = steps_per_tstar(c.output.frame_every_tstar, d_.t_star, c.time.dt);
     ckpt_steps_ = steps_per_tstar(c.output.checkpoint_every_tstar, d_.t_star, c.time.dt);
+  }
+
+  // f at the root only (every process when there is one); its error is every process's.
+  template <class F>
+  void at_root(F&& f) {
+    parallel::collective(comm_, std::forward<F>(f), true);
+  }
+  // The system to write from: the system itself, or the particles of every process gathered at
+  // the root (nullptr elsewhere). Collective.
+  const System* output_system(bool with_history, std::unique_ptr<System>& holder) {
+    if (s_.domain() == nullptr) return &s_;
+    holder = parallel::gather_system(s_, with_history);
+    return holder.get();
   }
 
   // Writes the outputs of the current step that the schedule asks for.
@@ -60,8 +84,11 @@ class Runner {
     sch.max_kinetic_energy_time = s_.kinetic_peak.time;
     if (k >= sch.next_energy || last) {
       if (k >= sch.next_energy) sch.next_energy = k + c_.output.energy_every;
-      energy_ << io::energy_row(s_, d_.t_star);
-      check_energy();
+      const std::string row = io::energy_row(s_, d_.t_star);  // collective
+      at_root([&] {
+        energy_ << row;
+        check_energy();
+      });
     }
     if ((frame_steps_ > 0 && k >= sch.next_frame) || last) {
       if (frame_steps_ > 0 && k >= sch.next_frame) sch.next_frame = k + frame_steps_;
@@ -76,18 +103,26 @@ class Runner {
 
   // A checkpoint and the outputs that must agree with it (energy rows so far, the impacts).
   void checkpoint(const io::OutputSchedule& sch) {
-    energy_.flush();
-    check_energy();
-    io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(s_));
-    io::write_checkpoint(dir_, s_, sch);
+    std::unique_ptr<System> holder;
+    const System* w = output_system(true, holder);
+    at_root([&] {
+      energy_.flush();
+      check_energy();
+      io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(*w));
+      io::write_checkpoint(dir_, *w, sch);
+    });
   }
 
   void write_frame() {
     const std::string name = io::frame_file(s_.step_count);
     if (!frames_.empty() && frames_.back().second == name) return;
-    io::write_particle_vtp(s_, dir_ / name);
+    std::unique_ptr<System> holder;
+    const System* w = output_system(false, holder);
     frames_.emplace_back(s_.time, name);
-    io::write_file_atomic(dir_ / "particles.pvd", io::particle_pvd(frames_));
+    at_root([&] {
+      io::write_particle_vtp(*w, dir_ / name);
+      io::write_file_atomic(dir_ / "particles.pvd", io::particle_pvd(frames_));
+    });
   }
 
   int loop(io::OutputSchedule& sch) {
@@ -97,7 +132,7 @@ class Runner {
     const auto t0 = std::chrono::steady_clock::now();
     auto last_print = t0;
     const std::int64_t start_step = s_.step_count;
-    const double n = static_cast<double>(s_.particles().size());
+    const double n = static_cast<double>(s_.total_particles());
     s_.kinetic_peak = {sch.max_kinetic_energy, sch.max_kinetic_energy_time};
     if (start_step == 0) outputs(sch, end_step_ == 0);
     while (s_.step_count < end_step_) {
@@ -109,44 +144,51 @@ class Runner {
       if (ckpt_steps_ > 0) next = std::min(next, std::max(sch.next_checkpoint, s_.step_count + 1));
       s_.advance(next - s_.step_count);
       outputs(sch, s_.step_count == end_step_);
-      if (g_stop_signal != 0) {
+      // every process stops at the same step when any of them got the signal
+      const int stop = comm_.parallel() ? static_cast<int>(comm_.max(static_cast<std::int64_t>(g_stop_signal)))
+                                        : static_cast<int>(g_stop_signal);
+      if (stop != 0) {
         checkpoint(sch);
         // the command that continues to this segment's end (the case's end needs no option)
         const std::string more =
             end_step_ == d_.total_steps ? std::string() : fmt::format(" --steps {}", end_step_ - s_.step_count);
-        std::cerr << (tty ? "\n" : "")
-                  << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "
-                                 "slagdem restart {}{}\n", static_cast<int>(g_stop_signal), s_.step_count,
-                                 dir_.string(), more);
+        if (comm_.root())
+          std::cerr << (tty ? "\n" : "")
+                    << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "
+                                   "slagdem restart {}{}\n", stop, s_.step_count, dir_.string(), more);
         return 130;
       }
-      if (!opts_.quiet) {
+      if (!opts_.quiet && comm_.root()) {
         const auto now = std::chrono::steady_clock::now();
         const double since = std::chrono::duration<double>(now - last_print).count();
         if (since >= (tty ? 1.0 : 30.0)) {
           last_print = now;
-          progress(t0, now, start_step, n, tty);
+          progress(t0, now, start_step, n, tty, s_.last_step_energies().total());
         }
       }
     }
     wall_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     steps_done_ = s_.step_count - start_step;
     if (!opts_.quiet) {
-      progress(t0, std::chrono::steady_clock::now(), start_step, n, tty);
-      if (tty) std::cerr << "\n";
+      const double ke = s_.last_step_energies().total();  // collective when no step was done
+      if (comm_.root()) {
+        progress(t0, std::chrono::steady_clock::now(), start_step, n, tty, ke);
+        if (tty) std::cerr << "\n";
+      }
     }
     return 0;
   }
 
+  // (at the root only; ke: the kinetic energy of the last step)
   void progress(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point now,
-                std::int64_t start_step, double n, bool tty) const {
+                std::int64_t start_step, double n, bool tty, double ke) const {
     const double el = std::chrono::duration<double>(now - t0).count();
     const double done = static_cast<double>(s_.step_count - start_step);
     const double rate = el > 0.0 ? done * n / el : 0.0;
     const double left = done > 0.0 ? el / done * static_cast<double>(end_step_ - s_.step_count) : 0.0;
     const std::string line = fmt::format(
         "step {}/{}  t = {:.4e} s  t/t* = {:.3f}  K = {:.4e} J  {:.3e} particle-steps/s  left {}", s_.step_count,
-        end_step_, s_.time, d_.t_star > 0 ? s_.time / d_.t_star : 0.0, s_.last_step_energies().total(), rate,
+        end_step_, s_.time, d_.t_star > 0 ? s_.time / d_.t_star : 0.0, ke, rate,
         left >= 3600 ? fmt::format("{:.1f} h", left / 3600) : left >= 60 ? fmt::format("{:.1f} min", left / 60)
                                                                            : fmt::format("{:.0f} s", left));
     if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;
@@ -215,12 +257,20 @@ class Runner {
   }
 
   void finish(const io::OutputSchedule& sch) {
-    energy_.close();
-    check_energy();
-    io::write_particle_csv(s_, dir_ / "final_state.csv");
+    at_root([&] {
+      energy_.close();
+      check_energy();
+    });
+    {
+      std::unique_ptr<System> holder;
+      const System* w = output_system(false, holder);
+      at_root([&] { io::write_particle_csv(*w, dir_ / "final_state.csv"); });
+    }
     const Energies e = s_.energies();
-    const ContactCounts& cc = s_.counts();
-    const double rate = wall_seconds_ > 0 ? static_cast<double>(steps_done_) * static_cast<double>(s_.particles().size()) / wall_seconds_ : 0.0;
+    const ContactCounts cc = s_.total_counts();
+    const std::int64_t n = s_.total_particles();
+    const std::string par = parallel_summary();
+    const double rate = wall_seconds_ > 0 ? static_cast<double>(steps_done_) * static_cast<double>(n) / wall_seconds_ : 0.0;
     const std::string json = fmt::format(
         "{{\n  \"name\": \"{}\",\n  \"particles\": {},\n  \"steps\": {},\n  \"dt\": {:.17g},\n  \"time\": {:.17g},\n"
         "  \"t_star\": {:.17g},\n  \"t_over_tstar\": {:.17g},\n  \"models\": {{\"normal\": \"{}\", \"tangential\": \"{}\", "
@@ -228,13 +278,56 @@ class Runner {
         "  \"particle_steps_per_second\": {:.6g},\n  \"max_kinetic_energy\": {:.17g},\n  \"max_kinetic_energy_time\": {:.17g},\n"
         "  \"final_kinetic_energy\": {:.17g},\n  \"final_kinetic_energy_translational\": {:.17g},\n"
         "  \"final_kinetic_energy_rotational\": {:.17g},\n  \"pair_impacts\": {},\n  \"wall_impacts\": {},\n"
-        "  \"pair_contacts\": {},\n  \"wall_contacts\": {},\n  \"neighbor_builds\": {},\n  \"particle_sorts\": {}\n}}\n",
-        c_.name, s_.particles().size(), s_.step_count, c_.time.dt, s_.time, d_.t_star,
+        "  \"pair_contacts\": {},\n  \"wall_contacts\": {},\n  \"neighbor_builds\": {},\n  \"particle_sorts\": {}{}\n}}\n",
+        c_.name, n, s_.step_count, c_.time.dt, s_.time, d_.t_star,
         d_.t_star > 0 ? s_.time / d_.t_star : 0.0, c_.models.normal, c_.models.tangential, c_.models.rolling,
         c_.models.cohesion, steps_done_, wall_seconds_, rate, sch.max_kinetic_energy, sch.max_kinetic_energy_time,
         e.total(), e.translational, e.rotational, cc.pair_impacts, cc.wall_impacts, cc.pair_contacts, cc.wall_contacts,
-        s_.neighbor_list().builds, s_.sorts);
-    io::write_file_atomic(dir_ / "summary.json", json);
+        s_.neighbor_list().builds, s_.sorts, par);
+    at_root([&] { io::write_file_atomic(dir_ / "summary.json", json); });
+  }
+
+  // The decomposition's entries of summary.json (collective): processes, and per process the
+  // particles and ghosts at the end, the seconds spent computing and communicating (waiting
+  // included) in the time loop; empty for one process.
+  std::string parallel_summary() const {
+    const parallel::Domain* dom = s_.domain();
+    if (dom == nullptr) return {};
+    const double mine[4] = {static_cast<double>(s_.owned_count()), static_cast<double>(dom->ghost_count()),
+                            wall_seconds_ - s_.communication_seconds, s_.communication_seconds};
+    const std::vector<double> all = comm_.all_gather(mine, 4);
+    const std::int64_t migrated = comm_.sum(dom->migrated());
+    const auto list = [&](int k, const char* f) {
+      std::string out;
+      for (std::size_t r = static_cast<std::size_t>(k); r < all.size(); r += 4)
+        out += fmt::format(fmt::runtime(r == static_cast<std::size_t>(k) ? std::string(f) : ", " + std::string(f)), all[r]);
+      return "[" + out + "]";
+    };
+    const auto imbalance = [&](int k) {
+      double mx = 0.0, sum = 0.0;
+      for (std::size_t r = static_cast<std::size_t>(k); r < all.size(); r += 4) mx = std::max(mx, all[r]), sum += all[r];
+      return sum > 0.0 ? mx * static_cast<double>(comm_.size()) / sum : 1.0;
+    };
+    return fmt::format(",\n  \"processes\": {},\n  \"decomposition\": \"azimuthal sectors, balanced by particle count at "
+                       "every neighbour build\",\n  \"particles_per_process\": {},\n  \"ghosts_per_process\": {},\n"
+                       "  \"compute_seconds_per_process\": {},\n  \"communication_seconds_per_process\": {},\n"
+                       "  \"imbalance_particles\": {:.6g},\n  \"imbalance_compute_seconds\": {:.6g},\n  \"migrations\": {}",
+                       comm_.size(), list(0, "{:.0f}"), list(1, "{:.0f}"), list(2, "{:.6g}"), list(3, "{:.6g}"), imbalance(0),
+                       imbalance(2), migrated);
+  }
+
+  // The root's list of frames (read from the folder on restart) on every process.
+  void share_frames() {
+    if (!comm_.parallel()) return;
+    std::string b;
+    for (const auto& [t, name] : frames_) b += fmt::format("{:a}\t{}\n", t, name);
+    comm_.broadcast(b);
+    frames_.clear();
+    std::istringstream in(b);
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t tab = line.find('\t');
+      frames_.emplace_back(std::strtod(line.substr(0, tab).c_str(), nullptr), line.substr(tab + 1));
+    }
   }
 
   std::vector<std::pair<double, std::string>> frames_;
@@ -248,6 +341,7 @@ class Runner {
   RunOptions opts_;
   std::int64_t end_step_;
   std::int64_t frame_steps_ = 0, ckpt_steps_ = 0;
+  const parallel::Comm& comm_;
   std::ofstream energy_;
   double wall_seconds_ = 0.0;
   std::int64_t steps_done_ = 0;
@@ -300,7 +394,7 @@ int report_fault(const SimulationError& e, const fs::path& dir, const System& s)
   std::string more;
   // a particle whose centre is beyond the wall went through it within a step
   const Particles& p = s.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < s.owned_count(); ++i) {
     const double rho = std::hypot(p.x[i].x(), p.x[i].y());
     if (rho > c.domain.cylinder_radius) {
       more += fmt::format("\nParticle {} is outside the cylinder (at radius {:.6g} m > {:.6g} m): it went through the "
@@ -312,16 +406,22 @@ int report_fault(const SimulationError& e, const fs::path& dir, const System& s)
   if (d.dt_over_rayleigh > 0.2)
     more += fmt::format("\ntime.dt = {:.3g} s ({}) is {:.2f} of the Rayleigh time {:.3g} s; at most 0.2 is advised.",
                         c.time.dt, c.where("time.dt"), d.dt_over_rayleigh, d.rayleigh_time);
-  std::cerr << fmt::format("\nslagdem: physical fault: {}{}\nThe run folder {} holds the outputs up to the last "
-                           "checkpoint; `slagdem restart` continues from it (after changing the case if needed).\n",
-                           e.what(), more, dir.string());
+  const parallel::Comm& comm = comm_of(s);
+  const bool alone = comm.parallel() && !parallel::error_is_collective();  // met by this process in a step
+  if (comm.root() || alone)
+    std::cerr << fmt::format("\nslagdem: physical fault{}: {}{}\nThe run folder {} holds the outputs up to the last "
+                             "checkpoint; `slagdem restart` continues from it (after changing the case if needed).\n",
+                             alone ? fmt::format(" (process {} of {})", comm.rank(), comm.size()) : std::string(),
+                             e.what(), more, dir.string());
+  if (alone) comm.abort(3);  // the other processes wait for this one in the next step: end them all
   return 3;
 }
 
 int report_output_error(const io::OutputError& e, const fs::path& dir) {
-  std::cerr << fmt::format("\nslagdem: error: {}\nThe run folder {} keeps its outputs up to the last complete "
-                           "checkpoint; make room (or fix the folder) and continue with `slagdem restart {}`.\n",
-                           e.what(), dir.string(), dir.string());
+  if (parallel::Comm::world().root())
+    std::cerr << fmt::format("\nslagdem: error: {}\nThe run folder {} keeps its outputs up to the last complete "
+                             "checkpoint; make room (or fix the folder) and continue with `slagdem restart {}`.\n",
+                             e.what(), dir.string(), dir.string());
   return 4;
 }
 
@@ -338,21 +438,8 @@ int run_and_finish(Runner& r, io::OutputSchedule& sch, const fs::path& dir) {
   return 0;
 }
 
-}  // namespace
-
-Particles initial_particles(const Case& c) {
-  if (c.particles.insertion.type == InsertionType::file)
-    return io::read_particle_file(c.particles.insertion.path, c);
-  io::check_insertion_capacity(c);
-  try {
-    return insert_random_cylinder(c);
-  } catch (const InsertionError& e) {  // named like a bad value of the case: where, key, what to change
-    throw InputError(fmt::format("{}: {} (at key 'particles.count')", c.where("particles.count"), e.what()));
-  }
-}
-
-int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) {
-  const fs::path dir(out_dir);
+// `--out DIR` must be a new or empty folder, or with --force a run folder.
+void check_out_folder(const fs::path& dir, const std::string& out_dir, const RunOptions& opts) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir, ec);
   if (fs::exists(st) && !fs::is_directory(st))
@@ -366,16 +453,11 @@ int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) 
       throw InputError(fmt::format("--out {}: the folder exists and is not a slagdem run folder (no case.resolved.yaml); "
                                    "--force replaces only a run folder: choose another --out", out_dir));
   }
-  // everything that can fail on input happens before the folder is touched
-  Particles p = initial_particles(c);
-  check_time_step(c, p);
-  warn_time_step(c);
-  System s(c);
-  s.set_particles(std::move(p));
-  s.setup();
-  const Derived d = derive(c);
+}
 
-  // a fresh folder next to the target, moved into place once it holds a valid start
+// A fresh folder next to the target, moved into place once it holds a valid start.
+void create_run_folder(const Case& c, const fs::path& dir, const std::string& out_dir) {
+  std::error_code ec;
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
   if (fs::exists(parent, ec) && !fs::is_directory(parent, ec))
     throw InputError(fmt::format("--out {}: cannot create the output folder: {} is a file, not a folder", out_dir,
@@ -402,14 +484,50 @@ int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) 
     fs::remove_all(staging, ec);
     throw InputError(fmt::format("--out {}: cannot create the output folder: {}", out_dir, why));
   }
+}
 
-  if (!opts.quiet)
-    std::cerr << fmt::format("slagdem: {} — {} particles, dt = {:.3g} s, t* = {:.4g} s, {} steps -> {}\n", c.name,
-                             s.particles().size(), c.time.dt, d.t_star, d.total_steps, out_dir);
+}  // namespace
+
+Particles initial_particles(const Case& c) {
+  if (c.particles.insertion.type == InsertionType::file)
+    return io::read_particle_file(c.particles.insertion.path, c);
+  io::check_insertion_capacity(c);
+  try {
+    return insert_random_cylinder(c);
+  } catch (const InsertionError& e) {  // named like a bad value of the case: where, key, what to change
+    throw InputError(fmt::format("{}: {} (at key 'particles.count')", c.where("particles.count"), e.what()));
+  }
+}
+
+int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) {
+  const parallel::Comm& comm = parallel::Comm::world();
+  const fs::path dir(out_dir);
+  // everything that can fail on input happens before the folder is touched; on several processes
+  // the root does it and holds all particles until the first neighbour build sends them out
+  Particles p;
+  parallel::collective(comm, [&] {
+    check_out_folder(dir, out_dir, opts);
+    p = initial_particles(c);
+    check_time_step(c, p);
+    warn_time_step(c);
+  }, true);
+  System s(c);
+  parallel::Domain domain(comm);
+  if (comm.parallel()) s.attach(&domain);
+  s.set_particles(std::move(p));
+  s.setup();
+  const Derived d = derive(c);
+  parallel::collective(comm, [&] { create_run_folder(c, dir, out_dir); }, true);
+
+  const std::int64_t n = s.total_particles();
+  if (!opts.quiet && comm.root())
+    std::cerr << fmt::format("slagdem: {} — {} particles, dt = {:.3g} s, t* = {:.4g} s, {} steps -> {}{}\n", c.name, n,
+                             c.time.dt, d.t_star, d.total_steps, out_dir,
+                             comm.parallel() ? fmt::format(" ({} processes)", comm.size()) : std::string());
   Runner r(s, c, dir, opts, d.total_steps);
   io::OutputSchedule sch;
   try {
-    r.open_energy(true);
+    r.at_root([&] { r.open_energy(true); });
   } catch (const io::OutputError& e) {
     return report_output_error(e, dir);
   }
@@ -417,39 +535,85 @@ int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) 
 }
 
 int restart_run(const std::string& dir_s, const RunOptions& opts) {
+  const parallel::Comm& comm = parallel::Comm::world();
   const fs::path dir(dir_s);
-  if (!fs::is_regular_file(dir / "case.resolved.yaml"))
-    throw InputError(fmt::format("{}: not a slagdem run folder (no case.resolved.yaml)", dir_s));
-  const Case c = io::read_case((dir / "case.resolved.yaml").string());
-  std::vector<std::string> warnings;
-  const auto ck = io::find_checkpoint(dir, warnings, true);
-  for (const auto& w : warnings) std::cerr << "slagdem: warning: " << w << "\n";
-  if (!ck)
-    throw InputError(fmt::format("{}: no usable checkpoint in {}/checkpoints (the run stopped before its first "
-                                 "checkpoint); start it again with slagdem run CASE --out {} --force",
-                                 dir_s, dir_s, dir_s));
+  Case c;
+  parallel::collective(comm, [&] {
+    if (!fs::is_regular_file(dir / "case.resolved.yaml"))
+      throw InputError(fmt::format("{}: not a slagdem run folder (no case.resolved.yaml)", dir_s));
+    c = io::read_case((dir / "case.resolved.yaml").string());
+  });
+  // the root reads the checkpoint (written by any number of processes) into a one-process system
   System s(c);
-  io::OutputSchedule sch = io::read_checkpoint(*ck, s);
+  parallel::Domain domain(comm);
+  std::unique_ptr<System> image;
+  System& target = comm.parallel() ? *(image = std::make_unique<System>(c)) : s;
+  std::optional<fs::path> ck;
+  io::OutputSchedule sch;
+  std::int64_t end = 0;
   const Derived d = derive(c);
-  std::int64_t end = d.total_steps;
-  if (opts.steps) end = s.step_count + *opts.steps;
-  if (opts.end_tstar) {
-    if (d.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
-    end = std::llround(*opts.end_tstar * d.t_star / c.time.dt);
+  parallel::collective(comm, [&] {
+    std::vector<std::string> warnings;
+    ck = io::find_checkpoint(dir, warnings, true);
+    for (const auto& w : warnings) std::cerr << "slagdem: warning: " << w << "\n";
+    if (!ck)
+      throw InputError(fmt::format("{}: no usable checkpoint in {}/checkpoints (the run stopped before its first "
+                                   "checkpoint); start it again with slagdem run CASE --out {} --force",
+                                   dir_s, dir_s, dir_s));
+    sch = io::read_checkpoint(*ck, target);
+    end = d.total_steps;
+    if (opts.steps) end = target.step_count + *opts.steps;
+    if (opts.end_tstar) {
+      if (d.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
+      end = std::llround(*opts.end_tstar * d.t_star / c.time.dt);
+    }
+    if (end < target.step_count)
+      throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s,
+                                   target.step_count, end));
+  }, true);
+  if (comm.parallel()) {
+    // every process takes its particles (by their x_build) and their pair histories from the root
+    struct Scalars {
+      io::OutputSchedule sch;
+      std::int64_t end, step, sorts, builds;
+      double time, dt;
+    } v{sch, end, 0, 0, 0, 0.0, 0.0};
+    NeighborList::Saved saved;
+    s.attach(&domain);
+    if (comm.root()) {
+      v = {sch, end, image->step_count, image->sorts, image->neighbor_list().builds, image->time, image->dt};
+      saved = image->neighbor_list().save_history(image->particles());
+      s.set_particles(image->particles());
+      s.counts() = image->counts();  // the totals, kept by the root
+      s.impacts = image->impacts;
+      image.reset();
+    } else {
+      s.set_particles(Particles{});
+    }
+    parallel::broadcast_value(comm, v);
+    sch = v.sch;
+    end = v.end;
+    s.step_count = v.step;
+    s.time = v.time;
+    s.dt = v.dt;
+    s.sorts = v.sorts;
+    s.distribute_from_build_positions(std::move(saved));
+    s.neighbor_list().builds = v.builds;  // after the build, which counts itself
   }
-  if (end < s.step_count)
-    throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s, s.step_count, end));
 
   Runner r(s, c, dir, opts, end);
   try {
-    r.resume_outputs(sch, end > s.step_count);
-    r.open_energy(false);
+    r.at_root([&] {
+      r.resume_outputs(sch, end > s.step_count);
+      r.open_energy(false);
+    });
+    r.share_frames();
   } catch (const io::OutputError& e) {
     return report_output_error(e, dir);
   }
-  if (!opts.quiet)
-    std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}\n", dir_s, ck->filename().string(),
-                             s.step_count, end);
+  if (!opts.quiet && comm.root())
+    std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}{}\n", dir_s, ck->filename().string(),
+                             s.step_count, end, comm.parallel() ? fmt::format(" on {} processes", comm.size()) : std::string());
   return run_and_finish(r, sch, dir);
 }
 

@@ -1,12 +1,14 @@
 #include "slagdem/system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
 #include <fmt/format.h>
 
 #include "slagdem/contact/model.hpp"
+#include "slagdem/parallel/domain.hpp"
 
 namespace slagdem {
 
@@ -64,7 +66,12 @@ class ForceEngineImpl final : public ForceEngine {
     const double dt = s.dt;
     const double overlap_limit = s.config().guards.max_overlap_fraction;
     const std::size_t n = p.size();
+    const std::size_t n_owned = s.owned_count();
     for (std::size_t i = 0; i < n; ++i) {
+      // a pair is listed under its lower id; one whose lower-id particle is a ghost (a copy of a
+      // particle of another process) is computed here too, for the owned partner, and counted
+      // where that particle is owned
+      const int own = i < n_owned;
       const Vec3 xi = p.x[i];
       const double ri = p.radius[i];
       const int mi = p.material[i];
@@ -109,10 +116,10 @@ class ForceEngineImpl final : public ForceEngine {
         c.wj = p.omega[j];
         c.wall = false;
         if (hist[kFlag] == 0.0) {
-          ++cc.pair_impacts;
+          cc.pair_impacts += own;
           hist[kFlag] = 1.0;
         }
-        ++cc.pair_contacts;
+        cc.pair_contacts += own;
         touching = true;
         const ContactResult r = M::evaluate(table(mi, p.material[j]), c, hist, dt);
         fi += r.f_i;
@@ -207,10 +214,18 @@ System& System::operator=(System&&) noexcept = default;
 
 int System::history_size() const { return engine_->history_size(); }
 
+void System::attach(parallel::Domain* domain) {
+  domain_ = domain;
+  if (domain_ == nullptr) return;
+  std::vector<double> density;
+  for (const Material& m : case_.materials) density.push_back(m.density);
+  domain_->set_densities(std::move(density));
+}
+
 void System::set_particles(Particles p) {
   const int walls = geom_.periodic_z ? 1 : 3;
   const std::size_t n = p.size();
-  if (p.wall_history.size() != n * static_cast<std::size_t>(walls) * kWallHistorySize) {
+  if (p.n_walls != walls || p.wall_history.size() != n * static_cast<std::size_t>(walls) * kWallHistorySize) {
     p.n_walls = walls;
     p.wall_history.assign(n * static_cast<std::size_t>(walls) * kWallHistorySize, 0.0);
   }
@@ -221,6 +236,7 @@ void System::set_particles(Particles p) {
   for (std::size_t i = 0; i < n; ++i)
     p.set_mass(i, case_.materials[static_cast<std::size_t>(p.material[i])].density);
   p_ = std::move(p);
+  n_owned_ = n;
   need_rebuild_ = true;
   stepped_ = false;
 }
@@ -237,17 +253,18 @@ void System::compute_forces() {
   }
   engine_->contacts(*this);
   if (case_.body_force.type == BodyForceType::swirl)
-    for (std::size_t i = 0; i < p_.size(); ++i) p_.f[i] += body_force(p_.mass[i], p_.x[i]);
+    for (std::size_t i = 0; i < n_owned_; ++i) p_.f[i] += body_force(p_.mass[i], p_.x[i]);
 }
 
 namespace {
-void find_wall_candidates(const Particles& p, const std::vector<Vec3>& xs, const Geometry& g, double skin,
-                          std::vector<std::uint32_t>& cyl,
+// (of the first n particles: the owned ones)
+void find_wall_candidates(const Particles& p, std::size_t n, const std::vector<Vec3>& xs, const Geometry& g,
+                          double skin, std::vector<std::uint32_t>& cyl,
                           std::vector<std::uint32_t>& zmin, std::vector<std::uint32_t>& zmax) {
   cyl.clear();
   zmin.clear();
   zmax.clear();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = xs[i];
     const double reach = g.cylinder_radius - p.radius[i] - skin;
     if (reach <= 0.0 || x.x() * x.x() + x.y() * x.y() > reach * reach) cyl.push_back(static_cast<std::uint32_t>(i));
@@ -260,6 +277,10 @@ void find_wall_candidates(const Particles& p, const std::vector<Vec3>& xs, const
 }  // namespace
 
 void System::rebuild(bool allow_sort) {
+  if (domain_ != nullptr) {
+    rebuild_decomposed(allow_sort);
+    return;
+  }
   // wrap periodic z (only here, as LIGGGHTS does at re-neighbouring)
   if (geom_.periodic_z) {
     const double l = geom_.lz();
@@ -287,10 +308,71 @@ void System::rebuild(bool allow_sort) {
 void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
   const double skin = case_.neighbor.skin;
   // from x_build (equal to x except on restart, where x may have moved since)
-  nl_.build(p_, p_.x_build, geom_, skin, engine_->history_size(), history);
-  find_wall_candidates(p_, p_.x_build, geom_, skin, near_cylinder, near_zmin, near_zmax);
+  nl_.build(p_, p_.x_build, geom_, skin, engine_->history_size(), history, n_owned_);
+  find_wall_candidates(p_, n_owned_, p_.x_build, geom_, skin, near_cylinder, near_zmin, near_zmax);
   need_rebuild_ = false;
   max_disp2_ = 0.0;
+}
+
+// A neighbour build of a decomposed run: the owned particles' z wrapped and x_build set, the
+// particles that left the sector sent to their process with their histories (parallel/domain.hpp),
+// the owned ones re-sorted by cell when due, the ghosts exchanged, the list built over both.
+void System::rebuild_decomposed(bool allow_sort) {
+  if (geom_.periodic_z) {
+    const double l = geom_.lz();
+    for (std::size_t i = 0; i < n_owned_; ++i) {
+      Vec3& x = p_.x[i];
+      if (x.z() < geom_.z_min) x.z() += l;
+      else if (x.z() >= geom_.z_max) x.z() -= l;
+    }
+  }
+  NeighborList::Saved saved = nl_.save_history(p_);
+  for (std::size_t i = 0; i < n_owned_; ++i) p_.x_build[i] = p_.x[i];
+  const auto t0 = std::chrono::steady_clock::now();
+  n_owned_ = domain_->migrate(p_, n_owned_, saved, engine_->history_size());
+  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int sort_every = case_.neighbor.sort_every;
+  if (allow_sort && sort_every > 0 && nl_.builds % sort_every == 0) {
+    double rmax = 0.0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
+    const std::vector<std::uint32_t> perm(nl_.grid.cell_items);
+    p_.permute(perm);
+    ++sorts;
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  domain_->exchange_ghosts(p_, n_owned_, case_.neighbor.skin);
+  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  rebuild_from_build_positions(saved);
+}
+
+void System::distribute_from_build_positions(NeighborList::Saved history) {
+  if (domain_ == nullptr) {
+    rebuild_from_build_positions(history);
+    return;
+  }
+  n_owned_ = domain_->migrate(p_, n_owned_, history, engine_->history_size());
+  domain_->exchange_ghosts(p_, n_owned_, case_.neighbor.skin);
+  rebuild_from_build_positions(history);
+}
+
+// With a decomposition, after a pass: the largest displacement of all processes and the sum of
+// their kinetic energies (one collective: each process's three numbers gathered, then reduced in
+// process order, the same on every process), and the ghosts refreshed.
+void System::synchronize(PassState& ps) {
+  const double mine[3] = {ps.maxd2, ps.e.translational, ps.e.rotational};
+  if (!(ps.maxd2 < 1e300)) report_nan();  // here, before the others are waited for
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<double> all = domain_->comm().all_gather(mine, 3);
+  PassState out;
+  for (std::size_t r = 0; r < all.size(); r += 3) {
+    out.maxd2 = std::max(out.maxd2, all[r]);
+    out.e.translational += all[r + 1];
+    out.e.rotational += all[r + 2];
+  }
+  ps = out;
+  domain_->update_ghosts(p_, n_owned_);
+  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The passes over the particles. One step of velocity Verlet is: half kick and drift (A), the
@@ -302,7 +384,7 @@ template <bool kBodyAndSecondHalf, bool kFirstHalf>
 void System::pass(PassState& ps) {
   const double h = 0.5 * dt;
   const bool swirl = case_.body_force.type == BodyForceType::swirl;
-  const std::size_t n = p_.size();
+  const std::size_t n = n_owned_;
   Energies e;
   double maxd2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -351,6 +433,7 @@ void System::advance(std::int64_t steps) {
   if (need_rebuild_) setup();
   PassState ps;
   pass<false, true>(ps);  // A of the first step
+  if (domain_ != nullptr) synchronize(ps);
   check_displacement(ps.maxd2);
   const double half_skin = 0.5 * case_.neighbor.skin;
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -361,10 +444,12 @@ void System::advance(std::int64_t steps) {
     check_escape();
     if (k + 1 < steps) {
       pass<true, true>(ps);  // B of this step, A of the next
+      if (domain_ != nullptr) synchronize(ps);
       end_of_step(ps.e);
       check_displacement(ps.maxd2);
     } else {
       pass<true, false>(ps);
+      if (domain_ != nullptr) synchronize(ps);
       end_of_step(ps.e);
     }
   }
@@ -396,14 +481,37 @@ void System::report_nan() const {
 
 Energies System::energies() const {
   Energies e;
-  for (std::size_t i = 0; i < p_.size(); ++i) add_energies(i, e);
+  for (std::size_t i = 0; i < n_owned_; ++i) add_energies(i, e);
+  if (domain_ != nullptr) {
+    std::vector<double> v = {e.translational, e.rotational};
+    domain_->comm().sum(v);
+    e.translational = v[0];
+    e.rotational = v[1];
+  }
   return e;
 }
 
 Vec3 System::momentum() const {
   Vec3 m = Vec3::Zero();
-  for (std::size_t i = 0; i < p_.size(); ++i) m += p_.mass[i] * p_.v[i];
+  for (std::size_t i = 0; i < n_owned_; ++i) m += p_.mass[i] * p_.v[i];
+  if (domain_ != nullptr) {
+    std::vector<double> v = {m.x(), m.y(), m.z()};
+    domain_->comm().sum(v);
+    m = Vec3(v[0], v[1], v[2]);
+  }
   return m;
+}
+
+ContactCounts System::total_counts() const {
+  if (domain_ == nullptr) return counts_;
+  std::vector<std::int64_t> v = {counts_.pair_contacts, counts_.wall_contacts, counts_.pair_impacts, counts_.wall_impacts};
+  domain_->comm().sum(v);
+  return {v[0], v[1], v[2], v[3]};
+}
+
+std::int64_t System::total_particles() const {
+  const auto n = static_cast<std::int64_t>(n_owned_);
+  return domain_ != nullptr ? domain_->comm().sum(n) : n;
 }
 
 }  // namespace slagdem

@@ -15,6 +15,10 @@
 
 namespace slagdem {
 
+namespace parallel {
+class Domain;
+}
+
 // A physical fault that stops a run (excessive overlap, NaN, a particle leaving the domain).
 struct SimulationError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -66,7 +70,16 @@ class System {
   System& operator=(System&&) noexcept;
 
   // Takes the particles (positions, velocities, spins, radius, material set; mass is derived).
+  // With a domain decomposition, each process passes the particles it holds (any of them, e.g. all
+  // on the first process): the first neighbour build sends each to its process.
   void set_particles(Particles p);
+  // Runs this system as one part of a domain decomposition (parallel/domain.hpp): the particles
+  // are then the owned ones, followed by ghosts. Call before set_particles. Without it (one
+  // process) nothing here communicates.
+  void attach(parallel::Domain* domain);
+  parallel::Domain* domain() const { return domain_; }
+  // Particles of this process (the first owned_count() of particles()); the rest are ghosts.
+  std::size_t owned_count() const { return n_owned_; }
   // Builds the neighbour list and computes the forces of the initial state.
   void setup();
   // Advances `steps` time steps. Nothing outside may look at the particles in between, which
@@ -75,6 +88,7 @@ class System {
   void step() { advance(1); }
   void run(std::int64_t steps) { advance(steps); }
 
+  // Kinetic energies of all particles (of every process: collective with a decomposition).
   Energies energies() const;
   // adds particle i's kinetic energies to e (the one expression both sums use)
   void add_energies(std::size_t i, Energies& e) const {
@@ -84,7 +98,11 @@ class System {
   // The kinetic energies at the end of the last step(), summed during its final half kick
   // (bitwise equal to energies() then); energies() before the first step.
   Energies last_step_energies() const { return stepped_ ? step_energies_ : energies(); }
-  Vec3 momentum() const;
+  Vec3 momentum() const;  // of all particles (collective with a decomposition)
+  // Contact counts of all processes (collective with a decomposition; counts() are this process's).
+  ContactCounts total_counts() const;
+  // Particles of all processes (collective with a decomposition).
+  std::int64_t total_particles() const;
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
   const Case& config() const { return case_; }
@@ -100,6 +118,7 @@ class System {
   double time = 0.0;        // s
   double dt = 0.0;          // s
   std::int64_t sorts = 0;   // particle re-sorts done
+  double communication_seconds = 0.0;  // with a decomposition: time spent exchanging and waiting [s]
   int wall_material_index = 0;
 
   // Recomputes forces and torques for the current state (used by setup and tests).
@@ -109,6 +128,9 @@ class System {
   // Rebuilds the list from the stored x_build positions without moving or re-sorting
   // particles: used on restart, gives the same list as the run that wrote the checkpoint.
   void rebuild_from_build_positions(const NeighborList::Saved& history);
+  // The same for a decomposed run whose particles are not yet on their processes (a restart):
+  // each goes to the process of its x_build, with its pair histories from `history`.
+  void distribute_from_build_positions(NeighborList::Saved history);
 
   // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`):
   // F = m w^2 rho (e_rho + a e_theta) = m w^2 (x - a y, y + a x, 0) for rho < r'.
@@ -141,6 +163,9 @@ class System {
   template <bool kBodyAndSecondHalf, bool kFirstHalf>
   void pass(PassState& ps);
   void end_of_step(const Energies& e);
+  void rebuild_decomposed(bool allow_sort);
+  // with a decomposition: the largest displacement and the energies of all processes; the ghosts
+  void synchronize(PassState& ps);
   void check_displacement(double maxd2);
   void check_escape() const;
   [[noreturn]] void report_nan() const;
@@ -152,6 +177,8 @@ class System {
   NeighborList nl_;
   ContactCounts counts_;
   std::unique_ptr<ForceEngine> engine_;
+  parallel::Domain* domain_ = nullptr;
+  std::size_t n_owned_ = 0;
   double max_disp2_ = 0.0;
   bool need_rebuild_ = true;
   bool stepped_ = false;

@@ -240,9 +240,10 @@ std::string particle_pvd(const std::vector<std::pair<double, std::string>>& fram
 
 std::string energy_row(const System& s, double t_star) {
   const Energies e = s.energies();
+  const ContactCounts cc = s.total_counts();
   return fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count, s.time,
                      t_star > 0.0 ? s.time / t_star : 0.0, e.total(), e.translational, e.rotational,
-                     s.counts().pair_contacts, s.counts().wall_contacts);
+                     cc.pair_contacts, cc.wall_contacts);
 }
 
 }  // namespace slagdem::io

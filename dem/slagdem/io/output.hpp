@@ -66,6 +66,7 @@ std::string particle_pvd(const std::vector<std::pair<double, std::string>>& fram
 inline constexpr const char* kEnergyHeader =
     "step,time,t_over_tstar,kinetic_energy,kinetic_energy_translational,kinetic_energy_rotational,"
     "pair_contacts,wall_contacts";
+// (collective with a domain decomposition: the energies and contacts of every process)
 std::string energy_row(const System& s, double t_star);
 
 // First wall contact of each particle that touched a wall, in time order:
