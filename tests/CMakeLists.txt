@@ -41,3 +41,9 @@ if(SLAGDEM_FUZZ_TESTS)
     set_tests_properties(fuzz_build PROPERTIES LABELS fuzz)
   endif()
 endif()
+
+# The domain decomposition on several processes (mpirun; --oversubscribe so that CI runs 2-4
+# processes on 2 cores; as root, mpirun also needs OMPI_ALLOW_RUN_AS_ROOT*)
+if(SLAGDEM_WITH_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -44,6 +44,15 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
                          int hist_size, const Saved& saved, std::size_t n_owned) {
   history_size = hist_size;
   const std::size_t n = p.size();
+  if (n == 0) {  // (a process of a decomposed run may hold no particle)
+    offsets.assign(1, 0);
+    neighbors.clear();
+    slot.clear();
+    pool.clear();
+    free_slots.clear();
+    ++builds;
+    return;
+  }
   double rmax = 0.0;
   for (double r : p.radius) rmax = std::max(rmax, r);
   grid.build(x, g, 2.0 * rmax + skin);

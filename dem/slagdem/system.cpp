@@ -333,11 +333,13 @@ void System::rebuild_decomposed(bool allow_sort) {
   communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int sort_every = case_.neighbor.sort_every;
   if (allow_sort && sort_every > 0 && nl_.builds % sort_every == 0) {
-    double rmax = 0.0;
-    for (double r : p_.radius) rmax = std::max(rmax, r);
-    nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
-    const std::vector<std::uint32_t> perm(nl_.grid.cell_items);
-    p_.permute(perm);
+    if (n_owned_ > 0) {
+      double rmax = 0.0;
+      for (double r : p_.radius) rmax = std::max(rmax, r);
+      nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
+      const std::vector<std::uint32_t> perm(nl_.grid.cell_items);
+      p_.permute(perm);
+    }
     ++sorts;
   }
   const auto t1 = std::chrono::steady_clock::now();
