@@ -17,7 +17,13 @@ void add_mass(Particles& p, const std::vector<double>& density) {
   p.inv_inertia.push_back(0.0);
   p.set_mass(i, density[static_cast<std::size_t>(p.material[i])]);
 }
-std::size_t wall_block(const Particles& p) { return static_cast<std::size_t>(p.n_walls) * kWallHistorySize; }
+// a particle's wall slots: one per wall
+std::size_t walls(const Particles& p) { return static_cast<std::size_t>(p.n_walls); }
+// gives back the wall slots of particle i (zeroed, to the free list)
+void release_walls(Particles& p, std::size_t i) {
+  for (int w = 0; w < p.n_walls; ++w)
+    if (p.wall_slot_of(i, w) != kNoWallSlot) p.wall_release(i, w);
+}
 }  // namespace
 
 void pack_particle(const Particles& p, std::size_t i, std::string& out) {
@@ -31,8 +37,12 @@ void pack_particle(const Particles& p, std::size_t i, std::string& out) {
   put(out, p.material[i]);
   put_vec3(out, p.x_build[i]);
   put(out, p.touched_wall[i]);
-  const std::size_t w = wall_block(p);
-  out.append(reinterpret_cast<const char*>(p.wall_history.data() + i * w), w * sizeof(double));
+  // the histories of the walls it touches: a flag per wall, then the history if set
+  for (int w = 0; w < p.n_walls; ++w) {
+    const double* h = p.wall_hist(i, w);
+    put<std::uint8_t>(out, h != nullptr ? 1 : 0);
+    if (h != nullptr) out.append(reinterpret_cast<const char*>(h), kWallHistorySize * sizeof(double));
+  }
 }
 
 void unpack_particle(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density) {
@@ -46,11 +56,14 @@ void unpack_particle(const std::string& in, std::size_t& pos, Particles& p, cons
   p.material.push_back(get<int>(in, pos));
   p.x_build.push_back(get_vec3(in, pos));
   p.touched_wall.push_back(get<std::uint8_t>(in, pos));
-  const std::size_t w = wall_block(p);
-  const std::size_t at = p.wall_history.size();
-  p.wall_history.resize(at + w);
-  std::memcpy(p.wall_history.data() + at, in.data() + pos, w * sizeof(double));
-  pos += w * sizeof(double);
+  const std::size_t i = p.size() - 1;
+  p.wall_slot.resize(p.wall_slot.size() + walls(p), kNoWallSlot);
+  for (int w = 0; w < p.n_walls; ++w) {
+    if (get<std::uint8_t>(in, pos) == 0) continue;
+    double* h = p.wall_acquire(i, w);
+    std::memcpy(h, in.data() + pos, kWallHistorySize * sizeof(double));
+    pos += kWallHistorySize * sizeof(double);
+  }
   add_mass(p, density);
 }
 
@@ -75,7 +88,7 @@ void unpack_ghost(const std::string& in, std::size_t& pos, Particles& p, const s
   p.material.push_back(get<int>(in, pos));
   p.x_build.push_back(get_vec3(in, pos));
   p.touched_wall.push_back(0);
-  p.wall_history.resize(p.wall_history.size() + wall_block(p), 0.0);  // a ghost touches no wall here
+  p.wall_slot.resize(p.wall_slot.size() + walls(p), kNoWallSlot);  // a ghost touches no wall here
   add_mass(p, density);
 }
 
@@ -88,6 +101,11 @@ void keep_in(std::vector<T>& a, const std::vector<std::uint32_t>& keep) {
 }  // namespace
 
 void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep) {
+  // the wall histories of the particles that go are given back to the pool
+  for (std::size_t i = 0, k = 0; i < p.size(); ++i) {
+    if (k < keep.size() && keep[k] == i) ++k;
+    else release_walls(p, i);
+  }
   keep_in(p.id, keep);
   keep_in(p.x, keep);
   keep_in(p.v, keep);
@@ -101,14 +119,15 @@ void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep) {
   keep_in(p.material, keep);
   keep_in(p.x_build, keep);
   keep_in(p.touched_wall, keep);
-  const std::size_t w = wall_block(p);
+  const std::size_t w = walls(p);
   for (std::size_t k = 0; k < keep.size(); ++k)
-    if (keep[k] != k) std::copy_n(&p.wall_history[keep[k] * w], w, &p.wall_history[k * w]);
-  p.wall_history.resize(keep.size() * w);
+    if (keep[k] != k) std::copy_n(&p.wall_slot[keep[k] * w], w, &p.wall_slot[k * w]);
+  p.wall_slot.resize(keep.size() * w);
 }
 
 void truncate_particles(Particles& p, std::size_t n) {
   if (p.size() <= n) return;
+  for (std::size_t i = n; i < p.size(); ++i) release_walls(p, i);
   p.id.resize(n);
   p.x.resize(n);
   p.v.resize(n);
@@ -122,7 +141,7 @@ void truncate_particles(Particles& p, std::size_t n) {
   p.material.resize(n);
   p.x_build.resize(n);
   p.touched_wall.resize(n);
-  p.wall_history.resize(n * wall_block(p));
+  p.wall_slot.resize(n * walls(p));
 }
 
 }  // namespace slagdem::parallel
