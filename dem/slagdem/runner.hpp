@@ -78,10 +78,10 @@ class Runner {
     parallel::collective(comm_, std::forward<F>(f), true);
   }
   // The system to write from: the system itself, or the particles of every process gathered at
-  // the root (nullptr elsewhere). Collective.
-  const System* output_system(bool with_history, std::unique_ptr<System>& holder) {
+  // the root (nullptr elsewhere; with `pair_histories`, all pair histories there). Collective.
+  const System* output_system(std::unique_ptr<System>& holder, NeighborList::Saved* pair_histories = nullptr) {
     if (s_.domain() == nullptr) return &s_;
-    holder = parallel::gather_system(s_, with_history);
+    holder = parallel::gather_system(s_, pair_histories);
     return holder.get();
   }
 
@@ -116,12 +116,14 @@ class Runner {
   // A checkpoint and the outputs that must agree with it (energy rows so far, the impacts).
   void checkpoint(const io::OutputSchedule& sch) {
     std::unique_ptr<System> holder;
-    const System* w = output_system(true, holder);
+    NeighborList::Saved pairs;
+    const System* w = output_system(holder, &pairs);
     at_root([&] {
       energy_.flush();
       check_energy();
       io::write_file_atomic(dir_ / "wall_impacts.csv", io::wall_impacts_csv(*w));
-      io::write_checkpoint(dir_, *w, sch);
+      if (w == &s_) io::write_checkpoint(dir_, s_, sch);
+      else io::write_checkpoint(dir_, *w, sch, pairs);
     });
   }
 
@@ -129,7 +131,7 @@ class Runner {
     const std::string name = io::frame_file(s_.step_count);
     if (!frames_.empty() && frames_.back().second == name) return;
     std::unique_ptr<System> holder;
-    const System* w = output_system(false, holder);
+    const System* w = output_system(holder);
     frames_.emplace_back(s_.time, name);
     at_root([&] {
       io::write_particle_vtp(*w, dir_ / name);
@@ -274,7 +276,7 @@ class Runner {
     });
     {
       std::unique_ptr<System> holder;
-      const System* w = output_system(false, holder);
+      const System* w = output_system(holder);
       at_root([&] { io::write_particle_csv(*w, dir_ / "final_state.csv"); });
     }
     const Energies e = s_.energies();

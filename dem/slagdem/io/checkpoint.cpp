@@ -231,9 +231,13 @@ void put_payload(Writer<Sink>& w, const System& s, const OutputSchedule& sched, 
 }  // namespace
 
 fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSchedule& sched) {
+  return write_checkpoint(dir, s, sched, s.neighbor_list().save_history(s.particles()));
+}
+
+fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSchedule& sched,
+                          const NeighborList::Saved& h) {
   // two passes over the state, so that no copy of it is ever held in memory: the first gives the
   // payload's size and checksum, the second streams header, payload and checksum to the file
-  const NeighborList::Saved h = s.neighbor_list().save_history(s.particles());
   HashSink hs;
   Writer<HashSink> wh{hs};
   put_payload(wh, s, sched, h);

@@ -29,6 +29,10 @@ struct OutputSchedule {
 // Writes DIR/checkpoints/step-<step>.ckpt and removes older ones except the previous one.
 std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const System& s,
                                        const OutputSchedule& sched);
+// The same with the pair histories given (a system gathered from several processes, whose
+// neighbour list is not built).
+std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const System& s,
+                                       const OutputSchedule& sched, const NeighborList::Saved& pair_histories);
 
 // Newest checkpoint of DIR that passes its checksum; damaged ones are reported in `warnings`
 // and skipped, and with `set_aside` renamed to <name>.damaged (kept for inspection, no longer a

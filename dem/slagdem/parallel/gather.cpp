@@ -8,7 +8,8 @@
 
 namespace slagdem::parallel {
 
-std::unique_ptr<System> gather_system(const System& s, bool with_history) {
+std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair_histories) {
+  const bool with_history = pair_histories != nullptr;
   const Domain* d = s.domain();
   if (d == nullptr) return nullptr;
   const Comm& comm = d->comm();
@@ -48,7 +49,8 @@ std::unique_ptr<System> gather_system(const System& s, bool with_history) {
   image->sorts = s.sorts;
   image->kinetic_peak = s.kinetic_peak;
   if (with_history) {
-    NeighborList::Saved saved;
+    NeighborList::Saved& saved = *pair_histories;
+    saved = {};
     for (const std::string& b : history_parts) {
       std::size_t pos = 0;
       const auto n = get<std::uint64_t>(b, pos);
@@ -60,7 +62,6 @@ std::unique_ptr<System> gather_system(const System& s, bool with_history) {
       std::memcpy(one.values.data(), b.data() + pos, one.values.size() * sizeof(double));
       merge_saved(saved, one, h);
     }
-    image->rebuild_from_build_positions(saved);
   }
   image->neighbor_list().builds = s.neighbor_list().builds;
   image->counts() = totals;

@@ -12,9 +12,9 @@ namespace slagdem::parallel {
 // At the root: a System of the run's case holding the owned particles of every process (process
 // after process, each in its storage order: a restart on as many processes puts each back in its
 // place), the first wall contacts of all in (step, id) order, the contact counts of all, and the
-// step, time and counters. With `with_history` also every pair contact history (in the image's
-// neighbour list, built from the x_build positions, as for a checkpoint). Elsewhere: nullptr.
+// step, time and counters; its neighbour list is not built. With `pair_histories`, every pair
+// contact history of every process there (for a checkpoint). Elsewhere: nullptr.
 // Collective. Without a decomposition: nullptr (write from the system itself).
-std::unique_ptr<System> gather_system(const System& s, bool with_history);
+std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair_histories = nullptr);
 
 }  // namespace slagdem::parallel
