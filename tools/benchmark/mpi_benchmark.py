@@ -1,0 +1,188 @@
+#!/usr/bin/python3
+"""slagdem on K processes against one: speed-up and load balance on the 60,500-particle states.
+
+  /usr/bin/python3 tools/benchmark/mpi_benchmark.py [--steps 3000] [--reps 3] [--ranks 1,2]
+
+Uses the states of benchmark.py (tools/benchmark/cache/: the full NSP-NSW case's insertion state
+and its state at t/t* = 100, built by benchmark.py when missing) and the same slagdem case
+(cases/body-force/nsp-nsw/full.yaml with the state as particle file, output only at the start and
+the end). For each state it runs slagdem on each process count in turn (1, 2, 1, 2, ...), `--reps`
+times: one process as `slagdem run`, K processes as `mpirun -np K slagdem run`. It reports
+
+  - particle-steps per second from the loop time (summary.json's wall_seconds, the time loop with
+    the outputs of the first and last step) and from the process wall time (start-up, the reading
+    of the particle file and the distribution to the processes included),
+  - the speed-up against one process (ratio of the median loop times),
+  - the load balance per process: particles and ghosts at the end, max/mean of the particles, the
+    seconds each process computed (loop time minus the time it spent exchanging and waiting) and
+    max/mean of those, the share of the loop spent communicating,
+  - the final kinetic energies (the runs must agree to round-off).
+
+Writes tools/benchmark/mpi_results.md and mpi_results.json. Don't run anything else meanwhile: the
+load average and how busy the cores were just before each run are recorded.
+"""
+import argparse
+import datetime
+import json
+import os
+import shlex
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import benchmark  # noqa: E402  (states, the slagdem case, machine and load helpers)
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--reps", type=int, default=3)
+    p.add_argument("--ranks", default="1,2", help="process counts, comma separated (1 = plain slagdem, no mpirun)")
+    p.add_argument("--states", default="insertion,wall-layer")
+    p.add_argument("--slagdem", default=os.path.join(ROOT, "build", "dem", "slagdem"))
+    p.add_argument("--mpirun", default="mpirun --bind-to core",
+                   help="launcher with its options (as root add --allow-run-as-root; default: %(default)s)")
+    p.add_argument("--cache", default=os.path.join(HERE, "cache"))
+    p.add_argument("--workdir", default=os.path.join(HERE, "work", "mpi"))
+    p.add_argument("--results", default=os.path.join(HERE, "mpi_results.md"))
+    return p.parse_args(argv)
+
+
+def run_slagdem(args, state, np, wd):
+    os.makedirs(wd, exist_ok=True)
+    case = os.path.join(wd, "case.yaml")
+    benchmark.write_slagdem_case(case, state, args.steps)
+    out = os.path.join(wd, "out")
+    if os.path.exists(out):
+        shutil.rmtree(out)
+    cmd = ([] if np == 1 else shlex.split(args.mpirun) + ["-np", str(np)]) + [args.slagdem_copy, "run", case, "--out",
+                                                                               out, "--quiet"]
+    with open(os.path.join(wd, "command.txt"), "w") as f:
+        f.write(" ".join(cmd) + "\n")
+    t0 = time.monotonic()
+    with open(os.path.join(wd, "stderr.txt"), "w") as err:
+        rc = subprocess.run(cmd, cwd=wd, stdout=subprocess.DEVNULL, stderr=err).returncode
+    wall = time.monotonic() - t0
+    if rc != 0:
+        sys.exit("mpi_benchmark: slagdem failed (exit %d) in %s" % (rc, wd))
+    s = json.load(open(os.path.join(out, "summary.json")))
+    r = {"np": np, "loop": s["wall_seconds"], "wall": wall, "ke_t": s["final_kinetic_energy_translational"],
+         "ke_r": s["final_kinetic_energy_rotational"], "pair_contacts": s["pair_contacts"],
+         "wall_contacts": s["wall_contacts"], "builds": s["neighbor_builds"]}
+    for k in ("particles_per_process", "ghosts_per_process", "compute_seconds_per_process",
+              "communication_seconds_per_process", "imbalance_particles", "imbalance_compute_seconds", "migrations"):
+        if k in s:
+            r[k] = s[k]
+    return r
+
+
+def med(v):
+    return statistics.median(v)
+
+
+def report(args, states, runs, mach, started, total, command):
+    ranks = sorted({r["np"] for r in runs})
+    L = ["# slagdem on several processes: speed-up and load balance\n",
+         "Written by `tools/benchmark/mpi_benchmark.py` (see its docstring and README.md in this folder).\n",
+         "- command: `%s` (from the repository root)" % command,
+         "- date: %s; total runtime %.0f s" % (started.strftime("%Y-%m-%d %H:%M %Z"), total),
+         "- machine: %s cores (`nproc`), CPU `%s`, %s RAM, kernel %s" % (mach["nproc"], mach["cpu"], mach["mem"],
+                                                                       mach["kernel"]),
+         "- %d steps per run, %d runs per process count and state, alternating; K > 1: `%s -np K`"
+         % (args.steps, args.reps, args.mpirun), ""]
+    L.append("| state | processes | particle-steps/s (loop, median) | min | max | loop s (median) | speed-up (loop) "
+             "| process wall s (median) | speed-up (process wall) |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for name in states:
+        base = [r for r in runs if r["state"] == name and r["np"] == 1]
+        for np in ranks:
+            rs = [r for r in runs if r["state"] == name and r["np"] == np]
+            n = states[name]["particles"]
+            rates = [n * args.steps / r["loop"] for r in rs]
+            sp = med([r["loop"] for r in base]) / med([r["loop"] for r in rs]) if base else float("nan")
+            spw = med([r["wall"] for r in base]) / med([r["wall"] for r in rs]) if base else float("nan")
+            L.append("| %s | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.2f |" % (
+                name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp,
+                med([r["wall"] for r in rs]), spw))
+    L.append("")
+    L.append("Load balance (the run with the median loop time of each; compute = loop time minus the time spent "
+             "exchanging and waiting):\n")
+    L.append("| state | processes | particles per process | ghosts per process | max/mean particles | compute s per "
+             "process | max/mean compute | communication share of the loop |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for name in states:
+        for np in ranks:
+            if np == 1:
+                continue
+            rs = sorted([r for r in runs if r["state"] == name and r["np"] == np], key=lambda r: r["loop"])
+            r = rs[len(rs) // 2]
+            comm = r["communication_seconds_per_process"]
+            L.append("| %s | %d | %s | %s | %.4f | %s | %.3f | %.0f–%.0f %% |" % (
+                name, np, ", ".join(str(int(x)) for x in r["particles_per_process"]),
+                ", ".join(str(int(x)) for x in r["ghosts_per_process"]), r["imbalance_particles"],
+                ", ".join("%.2f" % x for x in r["compute_seconds_per_process"]), r["imbalance_compute_seconds"],
+                100 * min(comm) / r["loop"], 100 * max(comm) / r["loop"]))
+    L.append("")
+    L.append("Same work: final kinetic energies (translational, rotational) and contacts of the first run of each:\n")
+    L.append("| state | processes | KE_t [J] | KE_r [J] | pair contacts | wall contacts | neighbour builds |")
+    L.append("|---|---|---|---|---|---|---|")
+    for name in states:
+        for np in ranks:
+            r = [r for r in runs if r["state"] == name and r["np"] == np][0]
+            L.append("| %s | %d | %.15g | %.15g | %d | %d | %d |" % (name, np, r["ke_t"], r["ke_r"], r["pair_contacts"],
+                                                                    r["wall_contacts"], r["builds"]))
+    L.append("")
+    L.append("Load before each run (1-minute load average, share of both cores busy in the second before):\n")
+    L.append("| state | processes | rep | load | busy |")
+    L.append("|---|---|---|---|---|")
+    for r in runs:
+        L.append("| %s | %d | %d | %.2f | %.0f %% |" % (r["state"], r["np"], r["rep"], r["load_before"][0],
+                                                      100 * r["busy_before"]))
+    return "\n".join(L) + "\n"
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    started = datetime.datetime.now().astimezone()
+    t0 = time.monotonic()
+    command = " ".join(["/usr/bin/python3", os.path.relpath(os.path.abspath(__file__), ROOT)] + sys.argv[1:])
+    os.makedirs(args.workdir, exist_ok=True)
+    args.slagdem_copy = os.path.join(args.workdir, "slagdem")
+    shutil.copy2(args.slagdem, args.slagdem_copy)
+    if os.geteuid() == 0 and "--allow-run-as-root" not in args.mpirun:
+        os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    want = [s.strip() for s in args.states.split(",") if s.strip()]
+    ranks = [int(k) for k in args.ranks.split(",")]
+    states = benchmark.prepare_states(args.slagdem_copy, args.cache, want)
+    states = {k: states[k] for k in want}
+    mach = benchmark.machine()
+    runs = []
+    for name in want:
+        for rep in range(args.reps):
+            for np in ranks:
+                la, busy = benchmark.loadavg(), benchmark.cpu_busy()
+                r = run_slagdem(args, states[name], np, os.path.join(args.workdir, name, "np%d-%d" % (np, rep + 1)))
+                r.update({"state": name, "rep": rep + 1, "load_before": la, "busy_before": busy})
+                runs.append(r)
+                print("  %-10s np %d rep %d  load %.2f busy %3.0f%%  loop %6.2f s  wall %6.2f s  %.3g particle-steps/s"
+                      % (name, np, rep + 1, la[0], 100 * busy, r["loop"], r["wall"],
+                         states[name]["particles"] * args.steps / r["loop"]), flush=True)
+    total = time.monotonic() - t0
+    text = report(args, states, runs, mach, started, total, command)
+    with open(args.results, "w") as f:
+        f.write(text)
+    with open(os.path.splitext(args.results)[0] + ".json", "w") as f:
+        json.dump({"command": command, "date": started.isoformat(), "machine": mach, "steps": args.steps,
+                   "states": states, "runs": runs, "total_seconds": total}, f, indent=1)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
