@@ -79,10 +79,21 @@ class Runner {
   }
   // The system to write from: the system itself, or the particles of every process gathered at
   // the root (nullptr elsewhere; with `pair_histories`, all pair histories there). Collective.
-  const System* output_system(std::unique_ptr<System>& holder, NeighborList::Saved* pair_histories = nullptr) {
+  // The last gathering is kept for the other outputs of the same step (frame, checkpoint and final
+  // state often fall on one step).
+  const System* output_system(NeighborList::Saved* pair_histories = nullptr) {
     if (s_.domain() == nullptr) return &s_;
-    holder = parallel::gather_system(s_, pair_histories);
-    return holder.get();
+    if (gathered_step_ != s_.step_count) {  // (the same on every process: the gathering is collective)
+      gathered_ = parallel::gather_system(s_, &gathered_histories_);
+      gathered_step_ = s_.step_count;
+    }
+    if (pair_histories != nullptr) *pair_histories = gathered_histories_;
+    return gathered_.get();
+  }
+  void release_gathered() {
+    gathered_.reset();
+    gathered_histories_ = {};
+    gathered_step_ = -1;
   }
 
   // Writes the outputs of the current step that the schedule asks for.
@@ -115,9 +126,8 @@ class Runner {
 
   // A checkpoint and the outputs that must agree with it (energy rows so far, the impacts).
   void checkpoint(const io::OutputSchedule& sch) {
-    std::unique_ptr<System> holder;
     NeighborList::Saved pairs;
-    const System* w = output_system(holder, &pairs);
+    const System* w = output_system(&pairs);
     at_root([&] {
       energy_.flush();
       check_energy();
@@ -130,8 +140,7 @@ class Runner {
   void write_frame() {
     const std::string name = io::frame_file(s_.step_count);
     if (!frames_.empty() && frames_.back().second == name) return;
-    std::unique_ptr<System> holder;
-    const System* w = output_system(holder);
+    const System* w = output_system();
     frames_.emplace_back(s_.time, name);
     at_root([&] {
       io::write_particle_vtp(*w, dir_ / name);
@@ -157,6 +166,7 @@ class Runner {
       if (ckpt_steps_ > 0) next = std::min(next, std::max(sch.next_checkpoint, s_.step_count + 1));
       s_.advance(next - s_.step_count);
       outputs(sch, s_.step_count == end_step_);
+      if (s_.step_count != end_step_) release_gathered();  // (the last step's is kept for finish)
       // every process stops at the same step when any of them got the signal
       const int stop = comm_.parallel() ? static_cast<int>(comm_.max(static_cast<std::int64_t>(stop_signal())))
                                         : stop_signal();
@@ -275,9 +285,9 @@ class Runner {
       check_energy();
     });
     {
-      std::unique_ptr<System> holder;
-      const System* w = output_system(holder);
+      const System* w = output_system();
       at_root([&] { io::write_particle_csv(*w, dir_ / "final_state.csv"); });
+      release_gathered();
     }
     const Energies e = s_.energies();
     const ContactCounts cc = s_.total_counts();
@@ -363,6 +373,9 @@ class Runner {
   std::int64_t end_step_;
   std::int64_t frame_steps_ = 0, ckpt_steps_ = 0;
   const parallel::Comm& comm_;
+  std::unique_ptr<System> gathered_;  // the particles of every process at the root (see output_system)
+  NeighborList::Saved gathered_histories_;
+  std::int64_t gathered_step_ = -1;
   std::ofstream energy_;
   double wall_seconds_ = 0.0;
   std::int64_t steps_done_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <numeric>
 
@@ -49,8 +50,19 @@ class ForceEngineImpl final : public ForceEngine {
     Particles& p = s.particles();
     ContactCounts& cc = s.counts();
     cc.pair_contacts = cc.wall_contacts = 0;
-    pair_loop(s, p, cc);
+    pair_loop(s, p, cc, p.size(), [](std::size_t k) { return k; });
     wall_loop(s, p, cc);
+  }
+
+  void contacts_in_two_parts(System& s, const std::vector<std::uint32_t>& first,
+                             const std::vector<std::uint32_t>& second, const std::function<void()>& between) override {
+    Particles& p = s.particles();
+    ContactCounts& cc = s.counts();
+    cc.pair_contacts = cc.wall_contacts = 0;
+    pair_loop(s, p, cc, first.size(), [&](std::size_t k) { return static_cast<std::size_t>(first[k]); });
+    wall_loop(s, p, cc);
+    between();
+    pair_loop(s, p, cc, second.size(), [&](std::size_t k) { return static_cast<std::size_t>(second[k]); });
   }
 
  private:
@@ -59,15 +71,18 @@ class ForceEngineImpl final : public ForceEngine {
   static constexpr int kWallFlag = kWallHistorySize - 1;
   static_assert(M::history_size <= kWallFlag, "wall history slots too few for this model");
 
-  void pair_loop(System& s, Particles& p, ContactCounts& cc) {
+  // The pairs listed under rows row(0), ..., row(rows - 1) (all particles in storage order on one
+  // process).
+  template <class Row>
+  void pair_loop(System& s, Particles& p, ContactCounts& cc, std::size_t rows, Row row) {
     const Geometry& g = s.geometry();
     const contact::PairTable& table = s.pairs();
     NeighborList& nl = s.neighbor_list();
     const double dt = s.dt;
     const double overlap_limit = s.config().guards.max_overlap_fraction;
-    const std::size_t n = p.size();
     const std::size_t n_owned = s.owned_count();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = row(r);
       // a pair is listed under its lower id; one whose lower-id particle is a ghost (a copy of a
       // particle of another process) is computed here too, for the owned partner, and counted
       // where that particle is owned
@@ -307,6 +322,20 @@ void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
   // from x_build (equal to x except on restart, where x may have moved since)
   nl_.build(p_, p_.x_build, geom_, skin, engine_->history_size(), history, n_owned_);
   find_wall_candidates(p_, n_owned_, p_.x_build, geom_, skin, near_cylinder, near_zmin, near_zmax);
+  if (domain_ != nullptr) {
+    // rows whose pairs need no ghost (computed while the ghosts' positions are on their way),
+    // then the rest: owned particles with a ghost partner, and the ghosts that head a pair
+    interior_rows_.clear();
+    boundary_rows_.clear();
+    for (std::size_t i = 0; i < n_owned_; ++i) {
+      bool ghost_partner = false;
+      for (std::uint32_t k = nl_.offsets[i]; k < nl_.offsets[i + 1] && !ghost_partner; ++k)
+        ghost_partner = nl_.neighbors[k] >= n_owned_;
+      (ghost_partner ? boundary_rows_ : interior_rows_).push_back(static_cast<std::uint32_t>(i));
+    }
+    for (std::size_t i = n_owned_; i < p_.size(); ++i)
+      if (nl_.offsets[i + 1] > nl_.offsets[i]) boundary_rows_.push_back(static_cast<std::uint32_t>(i));
+  }
   need_rebuild_ = false;
   max_disp2_ = 0.0;
 }
@@ -315,6 +344,7 @@ void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
 // particles that left the sector sent to their process with their histories (parallel/domain.hpp),
 // the owned ones re-sorted by cell when due, the ghosts exchanged, the list built over both.
 void System::rebuild_decomposed(bool allow_sort) {
+  finish_ghosts();  // (their values are not needed: the build sends new ghosts)
   if (geom_.periodic_z) {
     const double l = geom_.lz();
     for (std::size_t i = 0; i < n_owned_; ++i) {
@@ -358,10 +388,16 @@ void System::distribute_from_build_positions(NeighborList::Saved history) {
 // With a decomposition, after a pass: the largest displacement of all processes and the sum of
 // their kinetic energies (one collective: each process's three numbers gathered, then reduced in
 // process order, the same on every process), and the ghosts refreshed.
-void System::synchronize(PassState& ps) {
+void System::synchronize(PassState& ps, bool ghosts) {
   const double mine[3] = {ps.maxd2, ps.e.translational, ps.e.rotational};
   if (!(ps.maxd2 < 1e300)) report_nan();  // here, before the others are waited for
   const auto t0 = std::chrono::steady_clock::now();
+  // the ghosts' new positions go out first and arrive while the energies are gathered and the
+  // contacts away from the sector boundaries are computed (finish_ghosts, in advance)
+  if (ghosts) {
+    domain_->start_ghost_update(p_, n_owned_);
+    ghosts_pending_ = true;
+  }
   const std::vector<double> all = domain_->comm().all_gather(mine, 3);
   PassState out;
   for (std::size_t r = 0; r < all.size(); r += 3) {
@@ -370,7 +406,14 @@ void System::synchronize(PassState& ps) {
     out.e.rotational += all[r + 2];
   }
   ps = out;
-  domain_->update_ghosts(p_, n_owned_);
+  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void System::finish_ghosts() {
+  if (!ghosts_pending_) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  domain_->finish_ghost_update(p_, n_owned_);
+  ghosts_pending_ = false;
   communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -432,23 +475,24 @@ void System::advance(std::int64_t steps) {
   if (need_rebuild_) setup();
   PassState ps;
   pass<false, true>(ps);  // A of the first step
-  if (domain_ != nullptr) synchronize(ps);
+  if (domain_ != nullptr) synchronize(ps, true);
   check_displacement(ps.maxd2);
   const double half_skin = 0.5 * case_.neighbor.skin;
   for (std::int64_t k = 0; k < steps; ++k) {
     if (max_disp2_ > half_skin * half_skin) rebuild(true);
     ++step_count;
     time = static_cast<double>(step_count) * dt;
-    engine_->contacts(*this);
+    if (domain_ == nullptr) engine_->contacts(*this);
+    else engine_->contacts_in_two_parts(*this, interior_rows_, boundary_rows_, [this] { finish_ghosts(); });
     check_escape();
     if (k + 1 < steps) {
       pass<true, true>(ps);  // B of this step, A of the next
-      if (domain_ != nullptr) synchronize(ps);
+      if (domain_ != nullptr) synchronize(ps, true);
       end_of_step(ps.e);
       check_displacement(ps.maxd2);
     } else {
       pass<true, false>(ps);
-      if (domain_ != nullptr) synchronize(ps);
+      if (domain_ != nullptr) synchronize(ps, false);  // (the ghosts move with the next step's drift)
       end_of_step(ps.e);
     }
   }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,11 @@ class ForceEngine {
   virtual ~ForceEngine() = default;
   // Adds the pair and wall contact forces and torques to the particles' f and torque.
   virtual void contacts(System& s) = 0;
+  // With a domain decomposition: the pairs listed under the rows `first`, the wall contacts,
+  // between() (the ghosts arrive), then the pairs under the rows `second`.
+  virtual void contacts_in_two_parts(System& s, const std::vector<std::uint32_t>& first,
+                                     const std::vector<std::uint32_t>& second,
+                                     const std::function<void()>& between) = 0;
   virtual int history_size() const = 0;
 };
 
@@ -165,7 +171,8 @@ class System {
   void end_of_step(const Energies& e);
   void rebuild_decomposed(bool allow_sort);
   // with a decomposition: the largest displacement and the energies of all processes; the ghosts
-  void synchronize(PassState& ps);
+  void synchronize(PassState& ps, bool ghosts);
+  void finish_ghosts();  // waits for the ghosts' positions started by synchronize
   void check_displacement(double maxd2);
   void check_escape() const;
   [[noreturn]] void report_nan() const;
@@ -179,6 +186,8 @@ class System {
   std::unique_ptr<ForceEngine> engine_;
   parallel::Domain* domain_ = nullptr;
   std::size_t n_owned_ = 0;
+  bool ghosts_pending_ = false;
+  std::vector<std::uint32_t> interior_rows_, boundary_rows_;  // with a decomposition, see rebuild_from_build_positions
   double max_disp2_ = 0.0;
   bool need_rebuild_ = true;
   bool stepped_ = false;

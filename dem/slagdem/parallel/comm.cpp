@@ -166,20 +166,36 @@ std::vector<std::string> Comm::all_to_all(const std::vector<std::string>& send) 
   return out;
 }
 
-void Comm::exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
-                    const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const {
+namespace {
+std::vector<MPI_Request> g_pending;  // the exchange started and not yet finished
+}
+
+void Comm::start_exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
+                          const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const {
   if (!parallel()) return;
-  std::vector<MPI_Request> req;
-  req.reserve(peers.size() + recv_peers.size());
+  if (!g_pending.empty()) throw std::logic_error("Comm::start_exchange: an exchange is still pending");
+  g_pending.reserve(peers.size() + recv_peers.size());
   for (std::size_t k = 0; k < recv_peers.size(); ++k) {
-    req.emplace_back();
-    MPI_Irecv(recv[k].data(), as_count(recv[k].size()), MPI_DOUBLE, recv_peers[k], 7, MPI_COMM_WORLD, &req.back());
+    g_pending.emplace_back();
+    MPI_Irecv(recv[k].data(), as_count(recv[k].size()), MPI_DOUBLE, recv_peers[k], 7, MPI_COMM_WORLD, &g_pending.back());
   }
   for (std::size_t k = 0; k < peers.size(); ++k) {
-    req.emplace_back();
-    MPI_Isend(send[k].data(), as_count(send[k].size()), MPI_DOUBLE, peers[k], 7, MPI_COMM_WORLD, &req.back());
+    g_pending.emplace_back();
+    MPI_Isend(const_cast<double*>(send[k].data()), as_count(send[k].size()), MPI_DOUBLE, peers[k], 7, MPI_COMM_WORLD,
+              &g_pending.back());
   }
-  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+}
+
+void Comm::finish_exchange() const {
+  if (g_pending.empty()) return;
+  MPI_Waitall(static_cast<int>(g_pending.size()), g_pending.data(), MPI_STATUSES_IGNORE);
+  g_pending.clear();
+}
+
+void Comm::exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
+                    const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const {
+  start_exchange(peers, send, recv_peers, recv);
+  finish_exchange();
 }
 
 void Comm::abort(int status) const {
@@ -204,6 +220,9 @@ std::vector<std::string> Comm::gather(const std::string& bytes, int) const { ret
 std::vector<std::string> Comm::all_to_all(const std::vector<std::string>& send) const { return send; }
 void Comm::exchange(const std::vector<int>&, const std::vector<std::vector<double>>&, const std::vector<int>&,
                     std::vector<std::vector<double>>&) const {}
+void Comm::start_exchange(const std::vector<int>&, const std::vector<std::vector<double>>&, const std::vector<int>&,
+                          std::vector<std::vector<double>>&) const {}
+void Comm::finish_exchange() const {}
 void Comm::abort(int status) const { std::exit(status); }
 
 #endif

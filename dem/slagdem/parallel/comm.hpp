@@ -41,6 +41,11 @@ class Comm {
   // then one wait for all.
   void exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
                 const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const;
+  // The same in two halves: start_exchange posts the receives and sends (the buffers must stay
+  // untouched), finish_exchange waits for all of them. One exchange at a time.
+  void start_exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
+                      const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const;
+  void finish_exchange() const;
 
   // Ends every process of the run with this exit status (a fault on one process while the others
   // wait in a collective). One process: std::exit.

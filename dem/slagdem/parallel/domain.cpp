@@ -174,7 +174,7 @@ void Domain::exchange_ghosts(Particles& p, std::size_t n_owned, double skin) {
   for (std::size_t k = 0; k < recv_peers_.size(); ++k) recv_buf_[k].resize(9 * (recv_offset_[k + 1] - recv_offset_[k]));
 }
 
-void Domain::update_ghosts(Particles& p, std::size_t n_owned) {
+void Domain::start_ghost_update(const Particles& p, std::size_t) {
   for (std::size_t k = 0; k < send_peers_.size(); ++k) {
     double* b = send_buf_[k].data();
     for (const std::uint32_t i : send_index_[k]) {
@@ -184,7 +184,11 @@ void Domain::update_ghosts(Particles& p, std::size_t n_owned) {
       b += 9;
     }
   }
-  comm_.exchange(send_peers_, send_buf_, recv_peers_, recv_buf_);
+  comm_.start_exchange(send_peers_, send_buf_, recv_peers_, recv_buf_);
+}
+
+void Domain::finish_ghost_update(Particles& p, std::size_t n_owned) {
+  comm_.finish_exchange();
   for (std::size_t k = 0; k < recv_peers_.size(); ++k) {
     const double* b = recv_buf_[k].data();
     for (std::size_t g = n_owned + recv_offset_[k]; g < n_owned + recv_offset_[k + 1]; ++g) {

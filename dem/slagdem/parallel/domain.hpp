@@ -46,7 +46,13 @@ class Domain {
   // records which owned particles to send to whom every step. Collective.
   void exchange_ghosts(Particles& p, std::size_t n_owned, double skin);
   // Every step after the drift: the ghosts' x, v and omega from their owners; ghost forces zeroed.
-  void update_ghosts(Particles& p, std::size_t n_owned);
+  void update_ghosts(Particles& p, std::size_t n_owned) {
+    start_ghost_update(p, n_owned);
+    finish_ghost_update(p, n_owned);
+  }
+  // The same in two halves: the owned values sent (non-blocking), then received into the ghosts.
+  void start_ghost_update(const Particles& p, std::size_t n_owned);
+  void finish_ghost_update(Particles& p, std::size_t n_owned);
 
   std::size_t ghost_count() const { return ghosts_; }
   std::int64_t migrated() const { return migrated_; }  // particles sent away, cumulative

@@ -15,6 +15,7 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
   const Comm& comm = d->comm();
   const Particles& p = s.particles();
   std::string mine;
+  put<std::uint64_t>(mine, s.owned_count());
   for (std::size_t i = 0; i < s.owned_count(); ++i) pack_particle(p, i, mine);
   const std::vector<std::string> parts = comm.gather(mine);
   std::string impacts(reinterpret_cast<const char*>(s.impacts.data()), s.impacts.size() * sizeof(WallImpact));
@@ -37,8 +38,14 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
   for (const Material& m : c.materials) density.push_back(m.density);
   Particles all;
   all.n_walls = p.n_walls;
+  std::size_t total = 0;
   for (const std::string& b : parts) {
     std::size_t pos = 0;
+    total += get<std::uint64_t>(b, pos);
+  }
+  reserve_particles(all, total);
+  for (const std::string& b : parts) {
+    std::size_t pos = sizeof(std::uint64_t);
     while (pos < b.size()) unpack_particle(b, pos, all, density);
   }
   auto image = std::make_unique<System>(c);

@@ -125,6 +125,23 @@ void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep) {
   p.wall_slot.resize(keep.size() * w);
 }
 
+void reserve_particles(Particles& p, std::size_t n) {
+  p.id.reserve(n);
+  p.x.reserve(n);
+  p.v.reserve(n);
+  p.omega.reserve(n);
+  p.f.reserve(n);
+  p.torque.reserve(n);
+  p.radius.reserve(n);
+  p.mass.reserve(n);
+  p.inv_mass.reserve(n);
+  p.inv_inertia.reserve(n);
+  p.material.reserve(n);
+  p.x_build.reserve(n);
+  p.touched_wall.reserve(n);
+  p.wall_slot.reserve(n * walls(p));
+}
+
 void truncate_particles(Particles& p, std::size_t n) {
   if (p.size() <= n) return;
   for (std::size_t i = n; i < p.size(); ++i) release_walls(p, i);

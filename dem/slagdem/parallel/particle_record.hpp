@@ -23,6 +23,9 @@ void unpack_particle(const std::string& in, std::size_t& pos, Particles& p, cons
 void pack_ghost(const Particles& p, std::size_t i, std::string& out);
 void unpack_ghost(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density);
 
+// Room for n particles in every array (before appending many).
+void reserve_particles(Particles& p, std::size_t n);
+
 // Keeps particles keep[0], keep[1], ... (indices in increasing order) and drops the others.
 void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep);
 // Drops every particle from index n on (the ghosts behind the n owned particles).
