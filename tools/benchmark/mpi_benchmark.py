@@ -50,6 +50,7 @@ def parse_args(argv=None):
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
     p.add_argument("--workdir", default=os.path.join(HERE, "work", "mpi"))
     p.add_argument("--results", default=os.path.join(HERE, "mpi_results.md"))
+    p.add_argument("--report-only", action="store_true", help="run nothing: rewrite the report from the .json beside it")
     return p.parse_args(argv)
 
 
@@ -95,9 +96,9 @@ def report(args, states, runs, mach, started, total, command):
                                                                        mach["kernel"]),
          "- %d steps per run, %d runs per process count and state, alternating; K > 1: `%s -np K`"
          % (args.steps, args.reps, args.mpirun), ""]
-    L.append("| state | processes | particle-steps/s (loop, median) | min | max | loop s (median) | speed-up (loop) "
-             "| process wall s (median) | speed-up (process wall) |")
-    L.append("|---|---|---|---|---|---|---|---|---|")
+    L.append("| state | processes | particle-steps/s (loop, median) | min | max | loop s (median) | speed-up (loop, "
+             "medians) | speed-up (loop, best of each) | process wall s (median) | speed-up (process wall, medians) |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|")
     for name in states:
         base = [r for r in runs if r["state"] == name and r["np"] == 1]
         for np in ranks:
@@ -105,9 +106,10 @@ def report(args, states, runs, mach, started, total, command):
             n = states[name]["particles"]
             rates = [n * args.steps / r["loop"] for r in rs]
             sp = med([r["loop"] for r in base]) / med([r["loop"] for r in rs]) if base else float("nan")
+            best = min(r["loop"] for r in base) / min(r["loop"] for r in rs) if base else float("nan")
             spw = med([r["wall"] for r in base]) / med([r["wall"] for r in rs]) if base else float("nan")
-            L.append("| %s | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.2f |" % (
-                name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp,
+            L.append("| %s | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
+                name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp, best,
                 med([r["wall"] for r in rs]), spw))
     L.append("")
     L.append("Load balance (the run with the median loop time of each; compute = loop time minus the time spent "
@@ -148,6 +150,18 @@ def report(args, states, runs, mach, started, total, command):
 
 def main(argv=None):
     args = parse_args(argv)
+    if args.report_only:
+        with open(os.path.splitext(args.results)[0] + ".json") as f:
+            d = json.load(f)
+        args.steps = d["steps"]
+        args.reps = max(r["rep"] for r in d["runs"])
+        args.mpirun = d.get("mpirun", args.mpirun)
+        text = report(args, d["states"], d["runs"], d["machine"], datetime.datetime.fromisoformat(d["date"]),
+                      d["total_seconds"], d["command"])
+        with open(args.results, "w") as f:
+            f.write(text)
+        print(text)
+        return 0
     started = datetime.datetime.now().astimezone()
     t0 = time.monotonic()
     command = " ".join(["/usr/bin/python3", os.path.relpath(os.path.abspath(__file__), ROOT)] + sys.argv[1:])
@@ -179,6 +193,7 @@ def main(argv=None):
         f.write(text)
     with open(os.path.splitext(args.results)[0] + ".json", "w") as f:
         json.dump({"command": command, "date": started.isoformat(), "machine": mach, "steps": args.steps,
+                   "mpirun": args.mpirun,
                    "states": states, "runs": runs, "total_seconds": total}, f, indent=1)
     print(text)
     return 0
