@@ -11,7 +11,7 @@ foreach(np 1 2 3 4)
 endforeach()
 
 # Runs of the slagdem command on 1-4 processes against one (Python unittest; see test_mpi_runs.py)
-foreach(group SameStart BeyondTheWindow Restart Errors)
+foreach(group SameStart NearTheAxis BeyondTheWindow Restart Errors)
   string(TOLOWER ${group} name)
   add_test(NAME mpi_runs_${name} COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_mpi_runs.${group}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -192,6 +192,42 @@ class SameStart(unittest.TestCase):
             self.assertEqual(imp, imp1, f"{np} processes: first wall contacts (id, step) differ")
 
 
+class NearTheAxis(unittest.TestCase):
+    """3000 particles in a disc of 4 mm about the axis, where every sector meets (particles there
+    are ghosts on every process), between plane walls in z, with the spring-type rolling model and
+    LIGGGHTS's tangential bookkeeping (histories of other sizes, kept after separation): 1, 3 and 4
+    processes agree within 1e-9 with the same contact counts over 3000 steps."""
+
+    def test_disc_about_the_axis(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-mpi-axis-")
+        try:
+            state = os.path.join(tmp, "start.csv")
+            subprocess.run([PY, os.path.join(SRC, "tools", "liggghts", "make_state.py"), "--n", "3000", "--seed", "5",
+                            "--rho-min", "0", "--rho-max", "0.004", "--wall-bias", "0", "--csv", state,
+                            "--data", state + ".data"], check=True, capture_output=True)
+            args = ["--quiet", "--set", f"particles.insertion={{type: file, path: {state}}}", "--set", "particles.count=3000",
+                    "--set", "time.steps=3000", "--set", "output.energy_every=50", "--set", "domain.z_boundary=walls",
+                    "--set", "domain.z_min=-0.00015", "--set", "domain.z_max=0.00115", "--set", "models.rolling=epsd2",
+                    "--set", "models.tangential=history_liggghts", "--set", "output.frame_every_tstar=0.05"]
+            runs = {}
+            for np in (1, 3, 4):
+                runs[np] = os.path.join(tmp, f"np{np}")
+                slagdem("run", CASE, "--out", runs[np], *args, np=np, check=True)
+            _, ref = energy_rows(runs[1])
+            with open(os.path.join(runs[1], "summary.json")) as f:
+                self.assertGreater(json.load(f)["pair_impacts"], 1000)
+            for np in (3, 4):
+                _, rows = energy_rows(runs[np])
+                self.assertLess(largest_relative_difference(ref, rows), TOL, f"{np} processes")
+                self.assertEqual([r[6:] for r in rows], [r[6:] for r in ref], f"{np} processes: contact counts")
+                with open(os.path.join(runs[np], "summary.json")) as f:
+                    ghosts = json.load(f)["ghosts_per_process"]
+                self.assertTrue(all(g > 50 for g in ghosts), f"every process has ghosts near the axis: {ghosts}")
+                Folder.check(self, runs[np], n=3000)
+        finally:
+            shutil.rmtree(tmp)
+
+
 class BeyondTheWindow(unittest.TestCase):
     """40000 steps of the same start. The flow is chaotic: one-process runs from the start with every
     velocity and spin changed by 1e-15 and 2e-15 relative (round-off) part from the unperturbed one
