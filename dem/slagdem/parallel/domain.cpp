@@ -39,10 +39,15 @@ std::size_t Domain::migrate(Particles& p, std::size_t n_owned, NeighborList::Sav
   truncate_particles(p, n_owned);
   const int nproc = comm_.size();
   const int me = comm_.rank();
-  if (rebalance_) {
-    std::vector<std::int64_t> hist(kHistogramBins, 0);
+  // the azimuth histogram (and last, the number of particles of all processes)
+  std::vector<std::int64_t> hist(rebalance_ ? kHistogramBins + 1 : 1, 0);
+  if (rebalance_)
     for (std::size_t i = 0; i < n_owned; ++i) ++hist[static_cast<std::size_t>(Sectors::bin(Sectors::azimuth(p.x_build[i]), kHistogramBins))];
-    comm_.sum(hist);
+  hist.back() = static_cast<std::int64_t>(n_owned);
+  comm_.sum(hist);
+  const std::int64_t total = hist.back();
+  if (rebalance_) {
+    hist.pop_back();
     sectors_ = Sectors::balanced(hist, nproc);
   }
   // where each owned particle goes
@@ -116,6 +121,9 @@ std::size_t Domain::migrate(Particles& p, std::size_t n_owned, NeighborList::Sav
                        values.begin() + static_cast<std::ptrdiff_t>(order[k].second + h));
   }
   merge_saved(saved, more, history_size);
+  // every particle is on exactly one process (a check of this bookkeeping, one sum per build)
+  if (comm_.sum(static_cast<std::int64_t>(p.size())) != total)
+    throw std::logic_error("parallel::Domain::migrate: particles were lost or duplicated between processes");
   return p.size();
 }
 
