@@ -334,7 +334,7 @@ class Runner {
     return fmt::format(",\n  \"processes\": {},\n  \"decomposition\": \"azimuthal sectors, balanced by particle count at "
                        "every neighbour build\",\n  \"particles_per_process\": {},\n  \"ghosts_per_process\": {},\n"
                        "  \"compute_seconds_per_process\": {},\n  \"communication_seconds_per_process\": {},\n"
-                       "  \"imbalance_particles\": {:.6g},\n  \"imbalance_compute_seconds\": {:.6g},\n  \"migrations\": {}",
+                       "  \"imbalance_particles\": {:.6g},\n  \"imbalance_compute_seconds\": {:.6g},\n  \"migrations_this_segment\": {}",
                        comm_.size(), list(0, 12), list(1, 12), list(2, 6), list(3, 6), imbalance(0), imbalance(2), migrated);
   }
 

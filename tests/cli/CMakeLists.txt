@@ -33,3 +33,16 @@ foreach(bad broken_missing_file.pvd broken_nan.vtp broken_no_omega.vtp broken_tr
   # passes only on check_vtk.py's own rejection line (a crash of the script would not match)
   set_tests_properties(vtk_check_rejects_${bad} PROPERTIES PASS_REGULAR_EXPRESSION "(^|\n)FAIL ")
 endforeach()
+
+# the exact restart of each regime's slice case on two processes (mpirun --oversubscribe, as the
+# tests in tests/mpi/; as root, mpirun also needs OMPI_ALLOW_RUN_AS_ROOT*)
+if(SLAGDEM_WITH_MPI)
+  foreach(regime nsp_nsw nsp_sw sp_nsw sp_sw)
+    add_test(NAME cli_ExactRestartOnTwo_${regime}
+             COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_cli.ExactRestartOnTwo.test_${regime}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(cli_ExactRestartOnTwo_${regime} PROPERTIES
+      ENVIRONMENT "SLAGDEM=$<TARGET_FILE:slagdem>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;MPIRUN=${MPIEXEC_EXECUTABLE} --oversubscribe;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+      LABELS "cli;mpi" TIMEOUT 900 PROCESSORS 2)
+  endforeach()
+endif()

@@ -1,12 +1,14 @@
 """Tests of the `slagdem` command: bad input, `check`, short runs of the shipped cases, restart.
 
 Run by CTest as: /usr/bin/python3 -m unittest test_cli.<Class> with SLAGDEM (the binary) and
-SLAGDEM_SOURCE (the source tree) in the environment.
+SLAGDEM_SOURCE (the source tree) in the environment; the ExactRestartOnTwo tests also need MPIRUN
+(mpirun with its options, e.g. "mpirun --oversubscribe").
 """
 import csv
 import json
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -15,15 +17,18 @@ import unittest
 SLAGDEM = os.environ.get("SLAGDEM", "build/dem/slagdem")
 SRC = os.environ.get("SLAGDEM_SOURCE", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 PY = "/usr/bin/python3"
+MPIRUN = shlex.split(os.environ.get("MPIRUN", "mpirun --oversubscribe"))
 REGIMES = ["nsp-nsw", "nsp-sw", "sp-nsw", "sp-sw"]
 ENERGY_COLUMNS = ["step", "time", "t_over_tstar", "kinetic_energy"]
 STATE_COLUMNS = "id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material".split(",")
 
 
-def slagdem(*args, check=False):
-    r = subprocess.run([SLAGDEM, *args], capture_output=True, text=True, timeout=600)
+def slagdem(*args, check=False, np=1):
+    """Runs the slagdem command; on `np` processes through MPIRUN when np > 1."""
+    cmd = [SLAGDEM, *args] if np == 1 else [*MPIRUN, "-np", str(np), SLAGDEM, *args]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     if check and r.returncode != 0:
-        raise AssertionError(f"slagdem {' '.join(args)} failed ({r.returncode}):\n{r.stderr}")
+        raise AssertionError(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
     return r
 
 
@@ -332,7 +337,8 @@ def assert_same_run(test, a, b, label=""):
     for f in fa:
         with open(os.path.join(a, "particles", f), "rb") as x, open(os.path.join(b, "particles", f), "rb") as y:
             test.assertTrue(x.read() == y.read(), f"{label}frame {f} differs")
-    timing = ("wall_seconds", "particle_steps_per_second", "steps_this_segment")
+    timing = ("wall_seconds", "particle_steps_per_second", "steps_this_segment", "compute_seconds_per_process",
+              "communication_seconds_per_process", "imbalance_compute_seconds", "migrations_this_segment")
     with open(os.path.join(a, "summary.json")) as x, open(os.path.join(b, "summary.json")) as y:
         sa, sb = json.load(x), json.load(y)
     test.assertEqual({k: v for k, v in sa.items() if k not in timing},
@@ -348,6 +354,7 @@ class ExactRestart(unittest.TestCase):
     write_wall_state), so that each regime's wall and pair contact histories are in play."""
 
     N = 3000
+    NP = 1  # processes of every run
     SCHEDULE = ["--quiet", "--set", "output.energy_every=70", "--set", "output.frame_every_tstar=0.035",
                 "--set", "output.checkpoint_every_tstar=0.05"]
 
@@ -360,9 +367,10 @@ class ExactRestart(unittest.TestCase):
     def compare(self, regime, start, extra):
         a, b = os.path.join(self.tmp, f"{start}-a"), os.path.join(self.tmp, f"{start}-b")
         case = case_path(regime)
-        slagdem("run", case, "--out", a, "--set", f"time.steps={self.N}", *self.SCHEDULE, *extra, check=True)
-        slagdem("run", case, "--out", b, "--set", f"time.steps={self.N // 2}", *self.SCHEDULE, *extra, check=True)
-        slagdem("restart", b, "--steps", str(self.N - self.N // 2), "--quiet", check=True)
+        np = self.NP
+        slagdem("run", case, "--out", a, "--set", f"time.steps={self.N}", *self.SCHEDULE, *extra, check=True, np=np)
+        slagdem("run", case, "--out", b, "--set", f"time.steps={self.N // 2}", *self.SCHEDULE, *extra, check=True, np=np)
+        slagdem("restart", b, "--steps", str(self.N - self.N // 2), "--quiet", check=True, np=np)
         assert_same_run(self, a, b, f"{regime} ({start}): ")
         head, rows = read_csv(os.path.join(b, "energy.csv"))
         self.assertEqual([int(r[0]) for r in rows], list(range(0, self.N, 70)) + [self.N])
@@ -385,6 +393,7 @@ class ExactRestart(unittest.TestCase):
         self.assertGreater(s["wall_impacts"], 100)
         self.assertGreater(s["pair_impacts"], 100)
         self.assertGreater(s["particle_sorts"], 0)
+        self.assertEqual(s.get("processes", 1), self.NP, "the runs went on the wrong number of processes")
 
     def test_nsp_nsw(self):
         self.check_regime("nsp-nsw")
@@ -397,6 +406,14 @@ class ExactRestart(unittest.TestCase):
 
     def test_sp_sw(self):
         self.check_regime("sp-sw")
+
+
+class ExactRestartOnTwo(ExactRestart):
+    """The same comparisons with every run and restart on two processes (mpirun -np 2, two azimuthal
+    sectors): each process's particles, their pair and wall histories and the ghosts across the sector
+    boundaries go through the checkpoint and come back the same."""
+
+    NP = 2
 
 
 class CrashSafety(unittest.TestCase):

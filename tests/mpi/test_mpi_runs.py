@@ -172,7 +172,7 @@ class SameStart(unittest.TestCase):
             self.assertEqual(sum(s["particles_per_process"]), N)
             self.assertEqual((s["pair_impacts"], s["wall_impacts"]), (s1["pair_impacts"], s1["wall_impacts"]))
             self.assertLess(abs(s["max_kinetic_energy"] - s1["max_kinetic_energy"]) / s1["max_kinetic_energy"], TOL)
-            self.assertGreater(s["migrations"], N // 2, "the particles went out from the first process")
+            self.assertGreater(s["migrations_this_segment"], N // 2, "the particles went out from the first process")
 
     def test_every_particle_once_at_every_output(self):
         frames = {np: Folder.check(self, run) for np, run in self.runs.items()}

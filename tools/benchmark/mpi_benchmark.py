@@ -76,7 +76,7 @@ def run_slagdem(args, state, np, wd):
          "ke_r": s["final_kinetic_energy_rotational"], "pair_contacts": s["pair_contacts"],
          "wall_contacts": s["wall_contacts"], "builds": s["neighbor_builds"]}
     for k in ("particles_per_process", "ghosts_per_process", "compute_seconds_per_process",
-              "communication_seconds_per_process", "imbalance_particles", "imbalance_compute_seconds", "migrations"):
+              "communication_seconds_per_process", "imbalance_particles", "imbalance_compute_seconds", "migrations_this_segment"):
         if k in s:
             r[k] = s[k]
     return r
