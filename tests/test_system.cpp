@@ -294,5 +294,60 @@ TEST(SwirlBodyForce, SingleParticleFollowsEquations10And11) {
   EXPECT_EQ(s.particles().f[0], Vec3::Zero());
 }
 
+
+// Dynamic pruning of the pair list (System::select_near_pairs): the force loop visits only the
+// listed pairs that can touch before some particle has moved a reach from its build position.
+// A dense, polydisperse, cohesive gas with friction and rolling friction in a periodic slice,
+// both tangential models (history drops a contact's history at separation, history_liggghts keeps
+// it until the next build), is run with pruning and with every listed pair visited: the states
+// must be the same bit for bit at every step, with several list builds and selections in between
+// and far fewer pairs visited than listed.
+class PairPruning : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PairPruning, SameForcesAsEveryListedPair) {
+  Case c = make_case(Coeffs{0.5, 0.3, 0.2, 2e5}, Coeffs{0.5, 0.3, 0.2, 2e5}, "cdt_noreverse", "sjkr");
+  c.models.tangential = GetParam();
+  c.domain.cylinder_radius = 0.0015;
+  c.domain.z_max = 0.001;
+  std::mt19937_64 rng(21);
+  const std::vector<Body> b = random_bodies(rng, 800, c.domain.cylinder_radius, c, 0.7 * kRadius, kRadius, 1.5, 2e4);
+  ASSERT_EQ(b.size(), 800u);
+  System pruned = make_system(c, b);
+  System every = make_system(c, b);
+  every.set_pair_pruning(false);
+  std::int64_t pair_steps = 0, wall_steps = 0;
+  std::size_t least_visited = static_cast<std::size_t>(-1);
+  for (int k = 0; k < 10000; ++k) {
+    pruned.step();
+    every.step();
+    const Particles& a = pruned.particles();
+    const Particles& e = every.particles();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.id[i], e.id[i]);
+      ASSERT_TRUE(a.x[i] == e.x[i] && a.v[i] == e.v[i] && a.omega[i] == e.omega[i])
+          << "particle " << a.id[i] << " differs at step " << k + 1;
+    }
+    ASSERT_EQ(pruned.counts().pair_contacts, every.counts().pair_contacts);
+    ASSERT_EQ(pruned.counts().pair_impacts, every.counts().pair_impacts);
+    ASSERT_EQ(pruned.counts().wall_contacts, every.counts().wall_contacts);
+    ASSERT_EQ(every.visited_pair_count(), every.neighbor_list().pair_count());
+    pair_steps += pruned.counts().pair_contacts;
+    wall_steps += pruned.counts().wall_contacts;
+    least_visited = std::min(least_visited, pruned.visited_pair_count());
+  }
+  std::printf("  %lld list builds, %lld selections; %lld pair- and %lld wall-contact steps; "
+              "fewest pairs visited %zu of %zu listed\n",
+              static_cast<long long>(pruned.neighbor_list().builds), static_cast<long long>(pruned.pair_selections),
+              static_cast<long long>(pair_steps), static_cast<long long>(wall_steps), least_visited,
+              pruned.neighbor_list().pair_count());
+  EXPECT_GE(pruned.neighbor_list().builds, 3);
+  EXPECT_GT(pruned.pair_selections, pruned.neighbor_list().builds);
+  EXPECT_GT(pair_steps, 100 * 150);
+  EXPECT_GT(wall_steps, 0);
+  EXPECT_LT(least_visited, pruned.neighbor_list().pair_count() / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothTangentialModels, PairPruning, ::testing::Values("history", "history_liggghts"));
+
 }  // namespace
 }  // namespace slagdem

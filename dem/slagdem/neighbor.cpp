@@ -75,6 +75,7 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
   if (n == 0) {  // (a process of a decomposed run may hold no particle)
     offsets.assign(1, 0);
     neighbors.clear();
+    heads.clear();
     slot.clear();
     pool.clear();
     free_slots.clear();
@@ -132,9 +133,12 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
   neighbors.clear();
   neighbors.shrink_to_fit();
   neighbors.resize(offsets[n]);
+  heads.clear();
+  heads.shrink_to_fit();
+  heads.resize(offsets[n]);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = offsets[i];
-    for_each_partner(i, [&](std::uint32_t j) { neighbors[k++] = j; });
+    for_each_partner(i, [&](std::uint32_t j) { heads[k] = static_cast<std::uint32_t>(i), neighbors[k++] = j; });
   }
   slot.assign(neighbors.size(), kNoSlot);
   pool.clear();

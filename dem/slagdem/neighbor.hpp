@@ -65,6 +65,7 @@ class NeighborList {
 
   std::vector<std::uint32_t> offsets;    // size n+1: pairs of particle i are [offsets[i], offsets[i+1])
   std::vector<std::uint32_t> neighbors;  // j of each pair
+  std::vector<std::uint32_t> heads;      // i of each pair (the force loop runs over the pairs, not the rows)
   std::vector<std::uint32_t> slot;       // history slot of each pair, kNoSlot if it has none
   std::vector<double> pool;              // history_size doubles per slot
   std::vector<std::uint32_t> free_slots; // slots given back (all zero), reused first

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <cmath>
 #include <numeric>
 
@@ -46,11 +47,17 @@ class ForceEngineImpl final : public ForceEngine {
   // the model's history, then one slot that is 1 while the pair touches (the contact flag)
   int history_size() const override { return H; }
 
-  void contacts(System& s) override {
+  void contacts(System& s, const std::vector<std::uint32_t>* pairs) override {
     Particles& p = s.particles();
     ContactCounts& cc = s.counts();
     cc.pair_contacts = cc.wall_contacts = 0;
-    pair_loop(s, p, cc, p.size(), [](std::size_t k) { return k; });
+    if (pairs == nullptr) {
+      const auto n_pairs = static_cast<std::uint32_t>(s.neighbor_list().pair_count());
+      pair_loop(s, p, cc, n_pairs, [](std::uint32_t m) { return m; });
+    } else {
+      const std::uint32_t* ks = pairs->data();
+      pair_loop(s, p, cc, static_cast<std::uint32_t>(pairs->size()), [ks](std::uint32_t m) { return ks[m]; });
+    }
     wall_loop(s, p, cc);
   }
 
@@ -59,10 +66,12 @@ class ForceEngineImpl final : public ForceEngine {
     Particles& p = s.particles();
     ContactCounts& cc = s.counts();
     cc.pair_contacts = cc.wall_contacts = 0;
-    pair_loop(s, p, cc, first.size(), [&](std::size_t k) { return static_cast<std::size_t>(first[k]); });
+    const std::uint32_t* k1 = first.data();
+    pair_loop(s, p, cc, static_cast<std::uint32_t>(first.size()), [k1](std::uint32_t m) { return k1[m]; });
     wall_loop(s, p, cc);
     between();
-    pair_loop(s, p, cc, second.size(), [&](std::size_t k) { return static_cast<std::size_t>(second[k]); });
+    const std::uint32_t* k2 = second.data();
+    pair_loop(s, p, cc, static_cast<std::uint32_t>(second.size()), [k2](std::uint32_t m) { return k2[m]; });
   }
 
  private:
@@ -71,81 +80,96 @@ class ForceEngineImpl final : public ForceEngine {
   static constexpr int kWallFlag = kWallHistorySize - 1;
   static_assert(M::history_size <= kWallFlag, "wall history slots too few for this model");
 
-  // The pairs listed under rows row(0), ..., row(rows - 1) (all particles in storage order on one
-  // process).
-  template <class Row>
-  void pair_loop(System& s, Particles& p, ContactCounts& cc, std::size_t rows, Row row) {
+  // The listed pairs pair(0), ..., pair(count - 1) (increasing). One loop over the pairs (not over
+  // the rows of the list, which hold 1-3 pairs each here: the row loop's exits cost more than the
+  // pairs). The force and torque
+  // on the head i of the touching pairs are summed apart and added to p.f[i] when the next
+  // touching pair has another head, and at the end: the same sums in the same order as a loop over
+  // the rows that adds its sum at the end of a row with contacts.
+  template <class Pair>
+  void pair_loop(System& s, Particles& p, ContactCounts& cc, std::uint32_t count, Pair pair) {
     const Geometry& g = s.geometry();
     const contact::PairTable& table = s.pairs();
     NeighborList& nl = s.neighbor_list();
     const double dt = s.dt;
     const double overlap_limit = s.config().guards.max_overlap_fraction;
     const std::size_t n_owned = s.owned_count();
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t i = row(r);
+    const std::uint32_t* heads = nl.heads.data();
+    const std::uint32_t* partners = nl.neighbors.data();
+    std::uint8_t* const loaded = s.loaded_forces(p.size());
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t head = kNone;  // the particle whose sums fi, ti are open
+    Vec3 fi = Vec3::Zero();
+    Vec3 ti = Vec3::Zero();
+    for (std::uint32_t m = 0; m < count; ++m) {
+      const std::uint32_t k = pair(m);
+      const std::uint32_t i = heads[k];
+      const std::uint32_t j = partners[k];
+      Vec3 d = p.x[i] - p.x[j];
+      d.z() = g.wrap_dz(d.z());
+      const double ri = p.radius[i];
+      const double rsum = ri + p.radius[j];
+      const double r2 = d.squaredNorm();
+      if (r2 >= rsum * rsum) {
+        if (nl.slot[k] != NeighborList::kNoSlot) {
+          if constexpr (M::tangential_type::keep_after_separation) {
+            // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
+            double* hist = nl.history(k);
+            if (hist[kFlag] != 0.0)  // the contact just ended
+              for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
+          } else {
+            nl.release(k);  // the contact just ended: its history is zeroed and its slot given back
+          }
+        }
+        continue;
+      }
+      if (i != head) {
+        if (head != kNone) {
+          p.f[head] += fi;
+          p.torque[head] += ti;
+        }
+        head = i;
+        loaded[i] = 1;
+        fi = Vec3::Zero();
+        ti = Vec3::Zero();
+      }
       // a pair is listed under its lower id; one whose lower-id particle is a ghost (a copy of a
       // particle of another process) is computed here too, for the owned partner, and counted
       // where that particle is owned
       const int own = i < n_owned;
-      const Vec3 xi = p.x[i];
-      const double ri = p.radius[i];
-      const int mi = p.material[i];
-      Vec3 fi = Vec3::Zero();
-      Vec3 ti = Vec3::Zero();
-      bool touching = false;
-      for (std::uint32_t k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
-        const std::uint32_t j = nl.neighbors[k];
-        Vec3 d = xi - p.x[j];
-        d.z() = g.wrap_dz(d.z());
-        const double rsum = ri + p.radius[j];
-        const double r2 = d.squaredNorm();
-        if (r2 >= rsum * rsum) {
-          if (nl.slot[k] != NeighborList::kNoSlot) {
-            if constexpr (M::tangential_type::keep_after_separation) {
-              // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
-              double* hist = nl.history(k);
-              if (hist[kFlag] != 0.0)  // the contact just ended
-                for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
-            } else {
-              nl.release(k);  // the contact just ended: its history is zeroed and its slot given back
-            }
-          }
-          continue;
-        }
-        double* hist = nl.slot[k] == NeighborList::kNoSlot ? nl.acquire(k) : nl.history(k);
-        Contact c;
-        c.dist = std::sqrt(r2);
-        c.n = d / c.dist;
-        c.delta = rsum - c.dist;
-        c.ri = ri;
-        c.rj = p.radius[j];
-        if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
-        c.reff = ri * c.rj / rsum;
-        c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        c.cri = ri - 0.5 * c.delta;
-        c.crj = c.rj - 0.5 * c.delta;
-        c.inv_inertia_i = p.inv_inertia[i];
-        c.inv_inertia_j = p.inv_inertia[j];
-        c.vr = p.v[i] - p.v[j];
-        c.wi = p.omega[i];
-        c.wj = p.omega[j];
-        c.wall = false;
-        if (hist[kFlag] == 0.0) {
-          cc.pair_impacts += own;
-          hist[kFlag] = 1.0;
-        }
-        cc.pair_contacts += own;
-        touching = true;
-        const ContactResult r = M::evaluate(table(mi, p.material[j]), c, hist, dt);
-        fi += r.f_i;
-        ti += r.torque_i;
-        p.f[j] -= r.f_i;
-        p.torque[j] += r.torque_j;
+      double* hist = nl.slot[k] == NeighborList::kNoSlot ? nl.acquire(k) : nl.history(k);
+      Contact c;
+      c.dist = std::sqrt(r2);
+      c.n = d / c.dist;
+      c.delta = rsum - c.dist;
+      c.ri = ri;
+      c.rj = p.radius[j];
+      if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
+      c.reff = ri * c.rj / rsum;
+      c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      c.cri = ri - 0.5 * c.delta;
+      c.crj = c.rj - 0.5 * c.delta;
+      c.inv_inertia_i = p.inv_inertia[i];
+      c.inv_inertia_j = p.inv_inertia[j];
+      c.vr = p.v[i] - p.v[j];
+      c.wi = p.omega[i];
+      c.wj = p.omega[j];
+      c.wall = false;
+      if (hist[kFlag] == 0.0) {
+        cc.pair_impacts += own;
+        hist[kFlag] = 1.0;
       }
-      if (touching) {  // (adding the zero vectors would change nothing, not even a zero's sign)
-        p.f[i] += fi;
-        p.torque[i] += ti;
-      }
+      cc.pair_contacts += own;
+      const ContactResult r = M::evaluate(table(p.material[i], p.material[j]), c, hist, dt);
+      fi += r.f_i;
+      ti += r.torque_i;
+      p.f[j] -= r.f_i;
+      p.torque[j] += r.torque_j;
+      loaded[j] = 1;
+    }
+    if (head != kNone) {  // (adding the zero vectors would change nothing, not even a zero's sign)
+      p.f[head] += fi;
+      p.torque[head] += ti;
     }
   }
 
@@ -189,6 +213,7 @@ class ForceEngineImpl final : public ForceEngine {
     const ContactResult r = M::evaluate(pc, c, hist, s.dt);
     p.f[i] += r.f_i;
     p.torque[i] += r.torque_i;
+    s.loaded_forces(p.size())[i] = 1;
   }
 
   void wall_loop(System& s, Particles& p, ContactCounts& cc) {
@@ -263,9 +288,10 @@ void System::compute_forces() {
     p_.f[i].setZero();
     p_.torque[i].setZero();
   }
-  engine_->contacts(*this);
+  engine_->contacts(*this, nullptr);
   if (case_.body_force.type == BodyForceType::swirl)
     for (std::size_t i = 0; i < n_owned_; ++i) p_.f[i] += body_force(p_.mass[i], p_.x[i]);
+  loaded_.assign(p_.size(), 1);
 }
 
 namespace {
@@ -325,19 +351,59 @@ void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
   if (domain_ != nullptr) {
     // rows whose pairs need no ghost (computed while the ghosts' positions are on their way),
     // then the rest: owned particles with a ghost partner, and the ghosts that head a pair
-    interior_rows_.clear();
-    boundary_rows_.clear();
+    // (as spans of the pair list: the pairs of consecutive rows of one kind are one span)
+    interior_spans_.clear();
+    boundary_spans_.clear();
+    const auto add_row = [&](std::vector<std::uint32_t>& spans, std::size_t i) {
+      const std::uint32_t k0 = nl_.offsets[i], k1 = nl_.offsets[i + 1];
+      if (k1 == k0) return;
+      if (!spans.empty() && spans.back() == k0) spans.back() = k1;
+      else spans.insert(spans.end(), {k0, k1});
+    };
     for (std::size_t i = 0; i < n_owned_; ++i) {
       bool ghost_partner = false;
       for (std::uint32_t k = nl_.offsets[i]; k < nl_.offsets[i + 1] && !ghost_partner; ++k)
         ghost_partner = nl_.neighbors[k] >= n_owned_;
-      (ghost_partner ? boundary_rows_ : interior_rows_).push_back(static_cast<std::uint32_t>(i));
+      add_row(ghost_partner ? boundary_spans_ : interior_spans_, i);
     }
-    for (std::size_t i = n_owned_; i < p_.size(); ++i)
-      if (nl_.offsets[i + 1] > nl_.offsets[i]) boundary_rows_.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t i = n_owned_; i < p_.size(); ++i) add_row(boundary_spans_, i);
   }
   need_rebuild_ = false;
   max_disp2_ = 0.0;
+  near_reach_ = -1.0;
+  loaded_.assign(p_.size(), 1);  // (the particles may have been reordered, or come and gone)
+}
+
+// The pairs the force loop must visit until a particle moves farther than a reach r from its
+// position at the last build (dynamic pruning of the Verlet list): a pair whose centres were
+// d0 >= ri + rj + 2 r apart at the build cannot touch before then (each centre has moved less
+// than r), so with the same forces in the same order only the pairs with d0 < ri + rj + 2 r, or
+// with a history slot (touching, or holding a history kept after separation), are visited.
+// The reach is twice the current largest displacement (at least skin/64, at most skin/2, where
+// the list is rebuilt), so the selection is redone a few times between two builds.
+void System::select_near_pairs() {
+  const double skin = case_.neighbor.skin;
+  const double reach = !prune_ ? std::numeric_limits<double>::infinity()
+                               : std::min(0.5 * skin, std::max(2.0 * std::sqrt(max_disp2_), skin / 64.0));
+  const auto select = [&](std::vector<std::uint32_t>& out, std::uint32_t k0, std::uint32_t k1) {
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t i = nl_.heads[k], j = nl_.neighbors[k];
+      Vec3 d = p_.x_build[i] - p_.x_build[j];
+      d.z() = geom_.wrap_dz(d.z());
+      // (a relative margin of 1e-9 covers the round-off of both distances by far)
+      const double lim = (p_.radius[i] + p_.radius[j] + 2.0 * reach) * (1.0 + 1e-9);
+      if (d.squaredNorm() < lim * lim || nl_.slot[k] != NeighborList::kNoSlot) out.push_back(k);
+    }
+  };
+  for (auto& v : near_pairs_) v.clear();
+  if (domain_ == nullptr) {
+    select(near_pairs_[0], 0, static_cast<std::uint32_t>(nl_.pair_count()));
+  } else {
+    for (std::size_t m = 0; m < interior_spans_.size(); m += 2) select(near_pairs_[0], interior_spans_[m], interior_spans_[m + 1]);
+    for (std::size_t m = 0; m < boundary_spans_.size(); m += 2) select(near_pairs_[1], boundary_spans_[m], boundary_spans_[m + 1]);
+  }
+  near_reach_ = reach;
+  ++pair_selections;
 }
 
 // A neighbour build of a decomposed run: the owned particles' z wrapped and x_build set, the
@@ -427,28 +493,50 @@ void System::pass(PassState& ps) {
   const double h = 0.5 * dt;
   const bool swirl = case_.body_force.type == BodyForceType::swirl;
   const std::size_t n = n_owned_;
+  if (loaded_.size() != p_.size()) loaded_.assign(p_.size(), 1);
+  // (local pointers: stores through them cannot move the arrays, so nothing is reloaded)
+  Vec3* const x = p_.x.data();
+  Vec3* const v = p_.v.data();
+  Vec3* const w = p_.omega.data();
+  Vec3* const force = p_.f.data();
+  Vec3* const torque = p_.torque.data();
+  const Vec3* const xb = p_.x_build.data();
+  const double* const inv_mass = p_.inv_mass.data();
+  const double* const inv_inertia = p_.inv_inertia.data();
+  std::uint8_t* const loaded = loaded_.data();
   Energies e;
   double maxd2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = p_.f[i];
-    const Vec3 t = p_.torque[i];
-    const double hm = h * p_.inv_mass[i];
-    const double hi = h * p_.inv_inertia[i];
+    // a particle that no contact touched since its forces were cleared has f = torque = +0: they
+    // are not read (nor cleared again), the same zeros are used
+    const bool li = loaded[i] != 0;
+    Vec3 f = Vec3::Zero();
+    Vec3 t = Vec3::Zero();
+    if (li) {
+      f = force[i];
+      t = torque[i];
+    }
+    const double hm = h * inv_mass[i];
+    const double hi = h * inv_inertia[i];
     if constexpr (kBodyAndSecondHalf) {
-      if (swirl) f += body_force(p_.mass[i], p_.x[i]);
-      p_.v[i] += hm * f;
-      p_.omega[i] += hi * t;
+      if (swirl) f += body_force(p_.mass[i], x[i]);
+      v[i] += hm * f;
+      w[i] += hi * t;
       add_energies(i, e);
     }
     if constexpr (kFirstHalf) {
-      p_.v[i] += hm * f;
-      p_.x[i] += dt * p_.v[i];
-      p_.omega[i] += hi * t;
-      maxd2 = std::max(maxd2, (p_.x[i] - p_.x_build[i]).squaredNorm());
-      p_.f[i].setZero();
-      p_.torque[i].setZero();
+      v[i] += hm * f;
+      x[i] += dt * v[i];
+      w[i] += hi * t;
+      maxd2 = std::max(maxd2, (x[i] - xb[i]).squaredNorm());
+      if (li) {
+        force[i].setZero();
+        torque[i].setZero();
+        loaded[i] = 0;
+      }
     } else {
-      p_.f[i] = f;  // the state between runs: forces of the step just done, body force included
+      force[i] = f;  // the state between runs: forces of the step just done, body force included
+      loaded[i] = 1;
     }
   }
   ps.e = e;
@@ -482,8 +570,9 @@ void System::advance(std::int64_t steps) {
     if (max_disp2_ > half_skin * half_skin) rebuild(true);
     ++step_count;
     time = static_cast<double>(step_count) * dt;
-    if (domain_ == nullptr) engine_->contacts(*this);
-    else engine_->contacts_in_two_parts(*this, interior_rows_, boundary_rows_, [this] { finish_ghosts(); });
+    if (near_reach_ < 0.0 || !(max_disp2_ <= near_reach_ * near_reach_)) select_near_pairs();
+    if (domain_ == nullptr) engine_->contacts(*this, &near_pairs_[0]);
+    else engine_->contacts_in_two_parts(*this, near_pairs_[0], near_pairs_[1], [this] { finish_ghosts(); });
     check_escape();
     if (k + 1 < steps) {
       pass<true, true>(ps);  // B of this step, A of the next

@@ -58,10 +58,11 @@ class System;
 class ForceEngine {
  public:
   virtual ~ForceEngine() = default;
-  // Adds the pair and wall contact forces and torques to the particles' f and torque.
-  virtual void contacts(System& s) = 0;
-  // With a domain decomposition: the pairs listed under the rows `first`, the wall contacts,
-  // between() (the ghosts arrive), then the pairs under the rows `second`.
+  // Adds the contact forces and torques of the listed pairs `pairs` (indices into the neighbour
+  // list, increasing; nullptr: all pairs) and of the wall contacts to the particles' f and torque.
+  virtual void contacts(System& s, const std::vector<std::uint32_t>* pairs) = 0;
+  // With a domain decomposition: the pairs `first`, the wall contacts, between() (the ghosts
+  // arrive), then the pairs `second`.
   virtual void contacts_in_two_parts(System& s, const std::vector<std::uint32_t>& first,
                                      const std::vector<std::uint32_t>& second,
                                      const std::function<void()>& between) = 0;
@@ -124,6 +125,17 @@ class System {
   double time = 0.0;        // s
   double dt = 0.0;          // s
   std::int64_t sorts = 0;   // particle re-sorts done
+  std::int64_t pair_selections = 0;  // selections of the pairs the force loop visits (see select_near_pairs)
+  // The force loop visits only the listed pairs that can touch (on by default); off, it visits
+  // every listed pair. Same forces either way: the switch is there to check that.
+  void set_pair_pruning(bool on) { prune_ = on, near_reach_ = -1.0; }
+  // One flag per particle (ghosts included): 0 means f and torque are exactly +0 (cleared, and no
+  // contact since); whatever adds to a particle's f or torque sets it (any non-zero: may be loaded).
+  std::uint8_t* loaded_forces(std::size_t n) {
+    if (loaded_.size() < n) loaded_.resize(n, 1);
+    return loaded_.data();
+  }
+  std::size_t visited_pair_count() const { return near_pairs_[0].size() + near_pairs_[1].size(); }
   double communication_seconds = 0.0;  // with a decomposition: time spent exchanging and waiting [s]
   int wall_material_index = 0;
 
@@ -187,7 +199,14 @@ class System {
   parallel::Domain* domain_ = nullptr;
   std::size_t n_owned_ = 0;
   bool ghosts_pending_ = false;
-  std::vector<std::uint32_t> interior_rows_, boundary_rows_;  // with a decomposition, see rebuild_from_build_positions
+  std::vector<std::uint32_t> interior_spans_, boundary_spans_;  // with a decomposition, see rebuild_from_build_positions
+  // The listed pairs that can touch while no particle is farther than near_reach_ from its
+  // position at the last build (see select_near_pairs); near_reach_ < 0: to be selected.
+  std::vector<std::uint32_t> near_pairs_[2];
+  double near_reach_ = -1.0;
+  bool prune_ = true;
+  std::vector<std::uint8_t> loaded_;
+  void select_near_pairs();
   double max_disp2_ = 0.0;
   bool need_rebuild_ = true;
   bool stepped_ = false;
