@@ -404,6 +404,23 @@ void System::select_near_pairs() {
   }
   near_reach_ = reach;
   ++pair_selections;
+  if (domain_ != nullptr) {
+    // The ghosts' per-step update then carries only the ghosts of these pairs (the others cannot
+    // touch an owned particle meanwhile). The update of this step was started with the previous
+    // selection: it is finished, and the newly selected ghosts are brought up to date at once.
+    std::vector<std::uint32_t> needed;
+    for (const std::uint32_t k : near_pairs_[1]) {
+      if (nl_.heads[k] >= n_owned_) needed.push_back(nl_.heads[k]);
+      if (nl_.neighbors[k] >= n_owned_) needed.push_back(nl_.neighbors[k]);
+    }
+    std::sort(needed.begin(), needed.end());
+    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+    finish_ghosts();
+    const auto t0 = std::chrono::steady_clock::now();
+    domain_->select_ghosts(needed, n_owned_);
+    domain_->update_ghosts(p_, n_owned_);
+    communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 }
 
 // A neighbour build of a decomposed run: the owned particles' z wrapped and x_build set, the

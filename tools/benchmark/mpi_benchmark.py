@@ -16,7 +16,10 @@ times: one process as `slagdem run`, K processes as `mpirun -np K slagdem run`. 
   - the load balance per process: particles and ghosts at the end, max/mean of the particles, the
     seconds each process computed (loop time minus the time it spent exchanging and waiting) and
     max/mean of those, the share of the loop spent communicating,
-  - the final kinetic energies (the runs must agree to round-off).
+  - the final kinetic energies (the runs must agree to round-off),
+  - what the machine allows: for each K > 1, K one-process runs side by side (one per core, no
+    communication); K x their throughput over one alone is the ceiling of any decomposition here
+    (cores that share caches, memory bandwidth or a busy host slow each other down).
 
 Writes tools/benchmark/mpi_results.md and mpi_results.json. Don't run anything else meanwhile: the
 load average and how busy the cores were just before each run are recorded.
@@ -50,6 +53,8 @@ def parse_args(argv=None):
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
     p.add_argument("--workdir", default=os.path.join(HERE, "work", "mpi"))
     p.add_argument("--results", default=os.path.join(HERE, "mpi_results.md"))
+    p.add_argument("--no-independent", action="store_true",
+                   help="skip the side-by-side one-process runs that measure what the machine allows")
     p.add_argument("--report-only", action="store_true", help="run nothing: rewrite the report from the .json beside it")
     return p.parse_args(argv)
 
@@ -82,11 +87,35 @@ def run_slagdem(args, state, np, wd):
     return r
 
 
+def run_independent(args, state, k, wd):
+    """k one-process runs of the same work at once, each bound to its own core (taskset): how much
+    the cores slow each other down (shared caches, memory bandwidth, the host) with no
+    communication at all. k times their throughput over one run alone is the speed-up that a
+    perfect decomposition could reach on this machine."""
+    procs, outs = [], []
+    for c in range(k):
+        d = os.path.join(wd, "copy%d" % c)
+        os.makedirs(d, exist_ok=True)
+        case = os.path.join(d, "case.yaml")
+        benchmark.write_slagdem_case(case, state, args.steps)
+        out = os.path.join(d, "out")
+        if os.path.exists(out):
+            shutil.rmtree(out)
+        cmd = ["taskset", "-c", str(c % os.cpu_count()), args.slagdem_copy, "run", case, "--out", out, "--quiet"]
+        procs.append(subprocess.Popen(cmd, cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        outs.append(out)
+    for pr in procs:
+        if pr.wait() != 0:
+            sys.exit("mpi_benchmark: an independent slagdem run failed (exit %d) in %s" % (pr.returncode, wd))
+    loops = [json.load(open(os.path.join(o, "summary.json")))["wall_seconds"] for o in outs]
+    return {"k": k, "loops": loops}
+
+
 def med(v):
     return statistics.median(v)
 
 
-def report(args, states, runs, mach, started, total, command):
+def report(args, states, runs, mach, started, total, command, independent=()):
     ranks = sorted({r["np"] for r in runs})
     L = ["# slagdem on several processes: speed-up and load balance\n",
          "Written by `tools/benchmark/mpi_benchmark.py` (see its docstring and README.md in this folder).\n",
@@ -112,6 +141,26 @@ def report(args, states, runs, mach, started, total, command):
                 name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp, best,
                 med([r["wall"] for r in rs]), spw))
     L.append("")
+    if independent:
+        L.append("What the machine allows: K one-process runs of the same work at the same time, each bound to its "
+                 "own core, no communication (`taskset`); ceiling = K x (median loop of one run alone) / (median loop "
+                 "of the runs side by side), the speed-up of a perfect decomposition here. Efficiency = measured "
+                 "speed-up / ceiling.\n")
+        L.append("| state | K | loop s of each, side by side (median) | ceiling | measured speed-up on K processes "
+                 "| efficiency |")
+        L.append("|---|---|---|---|---|---|")
+        for name in states:
+            base = [r["loop"] for r in runs if r["state"] == name and r["np"] == 1]
+            for k in sorted({x["k"] for x in independent}):
+                side = [t for x in independent if x["state"] == name and x["k"] == k for t in x["loops"]]
+                rs = [r["loop"] for r in runs if r["state"] == name and r["np"] == k]
+                if not side or not base or not rs:
+                    continue
+                ceiling = k * med(base) / med(side)
+                sp = med(base) / med(rs)
+                L.append("| %s | %d | %.2f | %.2f | %.2f | %.0f %% |" % (name, k, med(side), ceiling, sp,
+                                                                        100 * sp / ceiling))
+        L.append("")
     L.append("Load balance (the run with the median loop time of each; compute = loop time minus the time spent "
              "exchanging and waiting):\n")
     L.append("| state | processes | particles per process | ghosts per process | max/mean particles | compute s per "
@@ -157,7 +206,7 @@ def main(argv=None):
         args.reps = max(r["rep"] for r in d["runs"])
         args.mpirun = d.get("mpirun", args.mpirun)
         text = report(args, d["states"], d["runs"], d["machine"], datetime.datetime.fromisoformat(d["date"]),
-                      d["total_seconds"], d["command"])
+                      d["total_seconds"], d["command"], d.get("independent", []))
         with open(args.results, "w") as f:
             f.write(text)
         print(text)
@@ -176,9 +225,16 @@ def main(argv=None):
     states = benchmark.prepare_states(args.slagdem_copy, args.cache, want)
     states = {k: states[k] for k in want}
     mach = benchmark.machine()
-    runs = []
+    runs, independent = [], []
     for name in want:
         for rep in range(args.reps):
+            for k in ranks:
+                if k > 1 and not args.no_independent:
+                    x = run_independent(args, states[name], k, os.path.join(args.workdir, name, "side-by-side%d-%d" % (k, rep + 1)))
+                    x.update({"state": name, "rep": rep + 1})
+                    independent.append(x)
+                    print("  %-10s %d independent one-process runs side by side, rep %d: loops %s s"
+                          % (name, k, rep + 1, ", ".join("%.2f" % t for t in x["loops"])), flush=True)
             for np in ranks:
                 la, busy = benchmark.loadavg(), benchmark.cpu_busy()
                 r = run_slagdem(args, states[name], np, os.path.join(args.workdir, name, "np%d-%d" % (np, rep + 1)))
@@ -188,13 +244,13 @@ def main(argv=None):
                       % (name, np, rep + 1, la[0], 100 * busy, r["loop"], r["wall"],
                          states[name]["particles"] * args.steps / r["loop"]), flush=True)
     total = time.monotonic() - t0
-    text = report(args, states, runs, mach, started, total, command)
+    text = report(args, states, runs, mach, started, total, command, independent)
     with open(args.results, "w") as f:
         f.write(text)
     with open(os.path.splitext(args.results)[0] + ".json", "w") as f:
         json.dump({"command": command, "date": started.isoformat(), "machine": mach, "steps": args.steps,
-                   "mpirun": args.mpirun,
-                   "states": states, "runs": runs, "total_seconds": total}, f, indent=1)
+                   "mpirun": args.mpirun, "states": states, "runs": runs, "independent": independent,
+                   "total_seconds": total}, f, indent=1)
     print(text)
     return 0
 

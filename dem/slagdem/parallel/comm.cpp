@@ -175,11 +175,15 @@ void Comm::start_exchange(const std::vector<int>& peers, const std::vector<std::
   if (!parallel()) return;
   if (!g_pending.empty()) throw std::logic_error("Comm::start_exchange: an exchange is still pending");
   g_pending.reserve(peers.size() + recv_peers.size());
+  // (an empty buffer is no message: the receive buffers are sized to what the peers send, so an
+  // empty one on one side is an empty one on the other)
   for (std::size_t k = 0; k < recv_peers.size(); ++k) {
+    if (recv[k].empty()) continue;
     g_pending.emplace_back();
     MPI_Irecv(recv[k].data(), as_count(recv[k].size()), MPI_DOUBLE, recv_peers[k], 7, MPI_COMM_WORLD, &g_pending.back());
   }
   for (std::size_t k = 0; k < peers.size(); ++k) {
+    if (send[k].empty()) continue;
     g_pending.emplace_back();
     MPI_Isend(const_cast<double*>(send[k].data()), as_count(send[k].size()), MPI_DOUBLE, peers[k], 7, MPI_COMM_WORLD,
               &g_pending.back());

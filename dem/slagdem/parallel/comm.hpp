@@ -42,7 +42,8 @@ class Comm {
   void exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
                 const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const;
   // The same in two halves: start_exchange posts the receives and sends (the buffers must stay
-  // untouched), finish_exchange waits for all of them. One exchange at a time.
+  // untouched), finish_exchange waits for all of them. One exchange at a time. Empty buffers are
+  // not sent (nor waited for): the sizes must match on both sides.
   void start_exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
                       const std::vector<int>& recv_peers, std::vector<std::vector<double>>& recv) const;
   void finish_exchange() const;

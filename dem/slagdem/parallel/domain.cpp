@@ -180,12 +180,51 @@ void Domain::exchange_ghosts(Particles& p, std::size_t n_owned, double skin) {
   for (std::size_t k = 0; k < send_peers_.size(); ++k) send_buf_[k].resize(9 * send_index_[k].size());
   recv_buf_.resize(recv_peers_.size());
   for (std::size_t k = 0; k < recv_peers_.size(); ++k) recv_buf_[k].resize(9 * (recv_offset_[k + 1] - recv_offset_[k]));
+  all_ghosts_ = true;
+  send_pick_.clear();
+  recv_pick_.clear();
+}
+
+void Domain::select_ghosts(const std::vector<std::uint32_t>& needed, std::size_t n_owned) {
+  // positions within each recv peer's ghost block, sent to that peer as 4-byte integers
+  recv_pick_.assign(recv_peers_.size(), {});
+  std::vector<std::string> ask(static_cast<std::size_t>(comm_.size()));
+  std::size_t k = 0;
+  for (const std::uint32_t g : needed) {
+    const std::size_t row = g - n_owned;
+    while (k + 1 < recv_offset_.size() && row >= recv_offset_[k + 1]) ++k;
+    recv_pick_[k].push_back(static_cast<std::uint32_t>(row - recv_offset_[k]));
+  }
+  for (std::size_t r = 0; r < recv_peers_.size(); ++r) {
+    std::string& b = ask[static_cast<std::size_t>(recv_peers_[r])];
+    b.resize(4 * recv_pick_[r].size());
+    if (!recv_pick_[r].empty()) std::memcpy(b.data(), recv_pick_[r].data(), b.size());
+  }
+  const std::vector<std::string> asked = comm_.all_to_all(ask);
+  send_pick_.assign(send_peers_.size(), {});
+  for (std::size_t r = 0; r < send_peers_.size(); ++r) {
+    const std::string& b = asked[static_cast<std::size_t>(send_peers_[r])];
+    send_pick_[r].resize(b.size() / 4);
+    if (!b.empty()) std::memcpy(send_pick_[r].data(), b.data(), b.size());
+    for (const std::uint32_t m : send_pick_[r])
+      if (m >= send_index_[r].size()) throw std::logic_error("select_ghosts: a process asked for a ghost it was not sent");
+    send_buf_[r].resize(9 * send_pick_[r].size());
+  }
+  updated_ = 0;
+  for (std::size_t r = 0; r < recv_peers_.size(); ++r) {
+    recv_buf_[r].resize(9 * recv_pick_[r].size());
+    updated_ += recv_pick_[r].size();
+  }
+  all_ghosts_ = false;
 }
 
 void Domain::start_ghost_update(const Particles& p, std::size_t) {
   for (std::size_t k = 0; k < send_peers_.size(); ++k) {
     double* b = send_buf_[k].data();
-    for (const std::uint32_t i : send_index_[k]) {
+    const std::vector<std::uint32_t>& idx = send_index_[k];
+    const std::size_t count = all_ghosts_ ? idx.size() : send_pick_[k].size();
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::uint32_t i = all_ghosts_ ? idx[m] : idx[send_pick_[k][m]];
       for (int d = 0; d < 3; ++d) b[d] = p.x[i][d];
       for (int d = 0; d < 3; ++d) b[3 + d] = p.v[i][d];
       for (int d = 0; d < 3; ++d) b[6 + d] = p.omega[i][d];
@@ -199,7 +238,10 @@ void Domain::finish_ghost_update(Particles& p, std::size_t n_owned) {
   comm_.finish_exchange();
   for (std::size_t k = 0; k < recv_peers_.size(); ++k) {
     const double* b = recv_buf_[k].data();
-    for (std::size_t g = n_owned + recv_offset_[k]; g < n_owned + recv_offset_[k + 1]; ++g) {
+    const std::size_t first = n_owned + recv_offset_[k];
+    const std::size_t count = all_ghosts_ ? recv_offset_[k + 1] - recv_offset_[k] : recv_pick_[k].size();
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::size_t g = first + (all_ghosts_ ? m : recv_pick_[k][m]);
       p.x[g] = Vec3(b[0], b[1], b[2]);
       p.v[g] = Vec3(b[3], b[4], b[5]);
       p.omega[g] = Vec3(b[6], b[7], b[8]);

@@ -53,6 +53,12 @@ class Domain {
   // The same in two halves: the owned values sent (non-blocking), then received into the ghosts.
   void start_ghost_update(const Particles& p, std::size_t n_owned);
   void finish_ghost_update(Particles& p, std::size_t n_owned);
+  // From now until the next exchange_ghosts, the per-step updates carry only the ghosts `needed`
+  // (indices of p's ghosts, increasing): each process tells the owners which of their particles
+  // it needs. The others keep the values of their last update. Collective. (exchange_ghosts
+  // starts with every ghost needed.)
+  void select_ghosts(const std::vector<std::uint32_t>& needed, std::size_t n_owned);
+  std::size_t updated_ghost_count() const { return all_ghosts_ ? ghosts_ : updated_; }
 
   std::size_t ghost_count() const { return ghosts_; }
   std::int64_t migrated() const { return migrated_; }  // particles sent away, cumulative
@@ -67,6 +73,11 @@ class Domain {
   std::vector<std::vector<std::uint32_t>> send_index_;
   std::vector<std::size_t> recv_offset_;  // first ghost row of each recv peer (relative to n_owned)
   std::vector<std::vector<double>> send_buf_, recv_buf_;
+  // after select_ghosts: positions in send_index_[k] to send, and in the ghost block of
+  // recv_peers_[k] to receive
+  bool all_ghosts_ = true;
+  std::vector<std::vector<std::uint32_t>> send_pick_, recv_pick_;
+  std::size_t updated_ = 0;
   std::size_t ghosts_ = 0;
   std::int64_t migrated_ = 0;
 };
