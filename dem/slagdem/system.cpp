@@ -314,6 +314,20 @@ void find_wall_candidates(const Particles& p, std::size_t n, const std::vector<V
 }
 }  // namespace
 
+// Every neighbor.sort_every builds: the particles re-sorted by cell for memory locality (a pure
+// reordering: the forces on each particle are summed in another order, which changes round-off only).
+void System::sort_by_cell_if_due(bool allow_sort) {
+  const int sort_every = case_.neighbor.sort_every;
+  if (!allow_sort || sort_every <= 0 || nl_.builds % sort_every != 0) return;
+  if (p_.size() > 0) {
+    double rmax = 0.0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
+    p_.permute(nl_.grid.by_cell());
+  }
+  ++sorts;
+}
+
 void System::rebuild(bool allow_sort) {
   if (domain_ != nullptr) {
     rebuild_decomposed(allow_sort);
@@ -328,17 +342,7 @@ void System::rebuild(bool allow_sort) {
     }
   }
   NeighborList::Saved saved = nl_.save_history(p_);
-  const int sort_every = case_.neighbor.sort_every;
-  if (allow_sort && sort_every > 0 && nl_.builds % sort_every == 0) {
-    // re-sort particles by cell for memory locality (a pure reordering: forces on each
-    // particle are summed in a different order, which changes round-off only)
-    double rmax = 0.0;
-    for (double r : p_.radius) rmax = std::max(rmax, r);
-    nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
-    const std::vector<std::uint32_t> perm = nl_.grid.by_cell();
-    p_.permute(perm);
-    ++sorts;
-  }
+  sort_by_cell_if_due(allow_sort);
   for (std::size_t i = 0; i < p_.size(); ++i) p_.x_build[i] = p_.x[i];
   rebuild_from_build_positions(saved);
 }
@@ -441,17 +445,7 @@ void System::rebuild_decomposed(bool allow_sort) {
   const auto t0 = std::chrono::steady_clock::now();
   n_owned_ = domain_->migrate(p_, n_owned_, saved, engine_->history_size());
   communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int sort_every = case_.neighbor.sort_every;
-  if (allow_sort && sort_every > 0 && nl_.builds % sort_every == 0) {
-    if (n_owned_ > 0) {
-      double rmax = 0.0;
-      for (double r : p_.radius) rmax = std::max(rmax, r);
-      nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
-      const std::vector<std::uint32_t> perm = nl_.grid.by_cell();
-      p_.permute(perm);
-    }
-    ++sorts;
-  }
+  sort_by_cell_if_due(allow_sort);  // (the owned particles only: the ghosts were dropped)
   const auto t1 = std::chrono::steady_clock::now();
   domain_->exchange_ghosts(p_, n_owned_, case_.neighbor.skin);
   communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();

@@ -182,6 +182,7 @@ class System {
   void pass(PassState& ps);
   void end_of_step(const Energies& e);
   void rebuild_decomposed(bool allow_sort);
+  void sort_by_cell_if_due(bool allow_sort);
   // with a decomposition: the largest displacement and the energies of all processes; the ghosts
   void synchronize(PassState& ps, bool ghosts);
   void finish_ghosts();  // waits for the ghosts' positions started by synchronize

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Side-by-side performance benchmark: slagdem against LIGGGHTS 3.8 on the same work.
 
-One command, one machine, one process at a time:
+One command, one machine, one run at a time:
 
   /usr/bin/python3 tools/benchmark/benchmark.py [--steps 2000] [--reps 3]
 
@@ -13,7 +13,9 @@ One command, one machine, one process at a time:
      (runs/body-force/nsp-nsw-full/, made here if missing: `slagdem run full.yaml`, about 1 h on
      one core, resumable with `slagdem restart`; reused afterwards);
    - slice: the NSP-NSW slice's final state at t/t* = 100 (for the small memory runs).
-2. Runs, per state, A B C A B C ... (--reps times each), the same steps, dt = 1e-8, skin 5e-5:
+2. Runs, per state and process count (--procs, default 1,2 when mpirun is installed; K > 1 through
+   `mpirun --bind-to core -np K` for both programs), A B C A B C ... (--reps times each), the same
+   steps, dt = 1e-8, skin 5e-5:
    A LIGGGHTS with the swirl body force (atom-style variables, tools/liggghts/in.slagdem-crosscheck),
    B LIGGGHTS with `fix addforce 0 0 0` (its DEM core alone),
    C slagdem with its swirl body force (full.yaml with insertion from the state's CSV).
@@ -27,6 +29,7 @@ import hashlib
 import json
 import os
 import re
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -64,6 +67,11 @@ def parse_args(argv=None):
     p.add_argument("--results", default=os.path.join(HERE, "results.md"))
     p.add_argument("--small-steps", type=int, default=200,
                    help="steps of the small (6,050-particle slice) memory runs; 0 = skip them")
+    p.add_argument("--procs", default=None,
+                   help="process counts, comma separated: each program runs on each (K > 1 through --mpirun); "
+                        "default 1,2 when mpirun is installed, else 1")
+    p.add_argument("--mpirun", default="mpirun --bind-to core",
+                   help="launcher with its options for K > 1 processes (default: %(default)s)")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: rewrite results.md from the results.json beside it")
     return p.parse_args(argv)
@@ -289,11 +297,15 @@ def parse_liggghts(path):
     return res
 
 
-def run_liggghts(args, state, bf, wd):
+def launcher(args, np):
+    return [] if np == 1 else shlex.split(args.mpirun) + ["-np", str(np)]
+
+
+def run_liggghts(args, state, bf, wd, np=1):
     os.makedirs(wd, exist_ok=True)
     deck = os.path.join(wd, "in.slagdem-crosscheck")
     shutil.copy(crosscheck.DECK, deck)
-    cmd = [args.liggghts, "-in", deck, "-log", "log.liggghts", "-screen", "none", "-nocite"]
+    cmd = launcher(args, np) + [args.liggghts, "-in", deck, "-log", "log.liggghts", "-screen", "none", "-nocite"]
     for k, v in liggghts_vars(state, args.run_steps, bf).items():
         cmd += ["-var", k, v]
     with open(os.path.join(wd, "command.txt"), "w") as f:
@@ -323,14 +335,14 @@ def write_slagdem_case(path, state, steps):
         yaml.safe_dump(case, f, sort_keys=False, default_flow_style=None)
 
 
-def run_slagdem(args, state, wd):
+def run_slagdem(args, state, wd, np=1):
     os.makedirs(wd, exist_ok=True)
     case = os.path.join(wd, "case.yaml")
     write_slagdem_case(case, state, args.run_steps)
     out = os.path.join(wd, "out")
     if os.path.exists(out):
         shutil.rmtree(out)
-    cmd = [args.slagdem_copy, "run", case, "--out", out, "--quiet"]
+    cmd = launcher(args, np) + [args.slagdem_copy, "run", case, "--out", out, "--quiet"]
     with open(os.path.join(wd, "command.txt"), "w") as f:
         f.write(" ".join(cmd) + "\n")
     rc, wall, hwm = run_measured(cmd, wd, os.path.join(wd, "stdout.txt"))
@@ -348,12 +360,12 @@ PROGRAMS = [("A", "LIGGGHTS + body force (atom-style variables)"),
             ("C", "slagdem + body force")]
 
 
-def run_one(args, key, state, wd):
+def run_one(args, key, state, wd, np=1):
     if key == "A":
-        return run_liggghts(args, state, True, wd)
+        return run_liggghts(args, state, True, wd, np)
     if key == "B":
-        return run_liggghts(args, state, False, wd)
-    return run_slagdem(args, state, wd)
+        return run_liggghts(args, state, False, wd, np)
+    return run_slagdem(args, state, wd, np)
 
 
 # ----------------------------------------------------------------------------------------- report
@@ -376,6 +388,10 @@ def report_only(args):
     args.small_steps = small[0]["steps"] if small else 0
     args.liggghts = d.get("liggghts", args.liggghts)
     args.slagdem = d.get("slagdem", args.slagdem)
+    args.proc_list = d.get("procs", [1])
+    args.mpirun = d.get("mpirun", args.mpirun)
+    for r in runs:
+        r.setdefault("np", 1)
     started = datetime.datetime.fromisoformat(d["date"])
     report = build_report(args, want, d["states"], runs, small, d["machine"], d["slagdem_sha256"],
                           d["liggghts_sha256"], d["liggghts_version"], d["command"], started, d["total_seconds"])
@@ -389,6 +405,12 @@ def main(argv=None):
     args = parse_args(argv)
     if args.report_only:
         return report_only(args)
+    if args.procs is None:
+        args.procs = "1,2" if shutil.which(shlex.split(args.mpirun)[0]) else "1"
+    args.proc_list = [int(k) for k in args.procs.split(",") if k.strip()]
+    if os.geteuid() == 0:  # (CI and containers run as root; mpirun refuses root without these)
+        os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     t_start = time.monotonic()
     started = datetime.datetime.now().astimezone()
     command = " ".join(["/usr/bin/python3", os.path.relpath(os.path.abspath(__file__), ROOT)] + sys.argv[1:])
@@ -408,23 +430,24 @@ def main(argv=None):
     for name in want:
         print("state %-10s %6d particles: %s" % (name, states[name]["particles"], states[name]["state"]), flush=True)
 
-    runs = []   # dicts: state, prog, rep, metrics
+    runs = []   # dicts: state, np, prog, rep, metrics
     args.run_steps = args.steps
     for name in want:
         st = states[name]
-        for rep in range(args.reps):
-            for key, label in PROGRAMS:
-                la = loadavg()
-                busy = cpu_busy()
-                wd = os.path.join(args.workdir, name, "%s%d" % (key, rep + 1))
-                r = run_one(args, key, st, wd)
-                r.update({"state": name, "prog": key, "rep": rep + 1, "load_before": la, "busy_before": busy,
-                          "n": st["particles"], "steps": args.steps})
-                runs.append(r)
-                print("  %-10s %s%d  load %.2f busy %3.0f%%  wall %7.2f s  loop %7.2f s  %.3g particle-steps/s  "
-                      "peak RSS %7.1f MB  atoms at end %s" % (name, key, rep + 1, la[0], 100 * busy, r["wall"],
-                                                              r["loop"], st["particles"] * args.steps / r["loop"],
-                                                              r["rss_kb"] / 1024, r["atoms_end"]), flush=True)
+        for np in args.proc_list:
+            for rep in range(args.reps):
+                for key, label in PROGRAMS:
+                    la = loadavg()
+                    busy = cpu_busy()
+                    wd = os.path.join(args.workdir, name, "%s%d" % (key, rep + 1) + ("" if np == 1 else "-np%d" % np))
+                    r = run_one(args, key, st, wd, np)
+                    r.update({"state": name, "np": np, "prog": key, "rep": rep + 1, "load_before": la,
+                              "busy_before": busy, "n": st["particles"], "steps": args.steps})
+                    runs.append(r)
+                    print("  %-10s np %d %s%d  load %.2f busy %3.0f%%  wall %7.2f s  loop %7.2f s  %.3g particle-steps/s  "
+                          "peak RSS %7.1f MB  atoms at end %s" % (name, np, key, rep + 1, la[0], 100 * busy, r["wall"],
+                                                                  r["loop"], st["particles"] * args.steps / r["loop"],
+                                                                  r["rss_kb"] / 1024, r["atoms_end"]), flush=True)
 
     small = []
     if args.small_steps:
@@ -448,6 +471,7 @@ def main(argv=None):
         json.dump({"command": command, "date": started.isoformat(), "machine": mach, "slagdem_sha256": sd_sha,
                    "slagdem": args.slagdem, "liggghts": args.liggghts,
                    "liggghts_sha256": lg_sha, "liggghts_version": lg_ver, "steps": args.steps,
+                   "procs": args.proc_list, "mpirun": args.mpirun,
                    "states": {k: {kk: vv for kk, vv in v.items()} for k, v in states.items()},
                    "runs": runs, "small_runs": small, "total_seconds": total}, f, indent=1)
     print()
@@ -462,8 +486,9 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
     L.append("- command: `%s` (from the repository root)" % command)
     L.append("- date: %s; total runtime of the command %.0f s (%.1f min)" % (started.strftime("%Y-%m-%d %H:%M %Z"),
                                                                         total, total / 60))
-    L.append("- machine: %s cores (`nproc`), CPU `%s`, %s RAM, kernel %s; every run single-process, one at a time"
-             % (mach["nproc"], mach["cpu"], mach["mem"], mach["kernel"]))
+    L.append("- machine: %s cores (`nproc`), CPU `%s`, %s RAM, kernel %s; one run at a time, on %s process(es)%s"
+             % (mach["nproc"], mach["cpu"], mach["mem"], mach["kernel"], " and ".join(str(k) for k in args.proc_list),
+                "" if args.proc_list == [1] else " (K > 1: `%s -np K` for both programs)" % args.mpirun))
     L.append("- slagdem: a copy of `%s` (run from the work folder), sha256 `%s`"
              % (os.path.relpath(os.path.abspath(args.slagdem), ROOT), sd_sha))
     L.append("- LIGGGHTS: `%s`, Debian package %s, sha256 `%s`" % (args.liggghts, lg_ver, lg_sha))
@@ -484,22 +509,27 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
     L.append("")
 
     # throughput table
+    groups = [(name, np) for name in want for np in args.proc_list]
+
+    def of(name, np, key):
+        return [r for r in runs if r["state"] == name and r.get("np", 1) == np and r["prog"] == key]
+
     L.append("## Throughput (particle-steps per second, from each program's own loop time)\n")
-    L.append("| state | program | median | min | max | loop s (median) | process wall s (median) | "
+    L.append("| state | processes | program | median | min | max | loop s (median) | process wall s (median) | "
              "particle-steps/s from process wall (median) |")
-    L.append("|---|---|---|---|---|---|---|---|")
+    L.append("|---|---|---|---|---|---|---|---|---|")
     med = {}
-    for name in want:
+    for name, np in groups:
         for key, label in PROGRAMS:
-            rs = [r for r in runs if r["state"] == name and r["prog"] == key]
+            rs = of(name, np, key)
             if not rs:
                 continue
             pss = [r["n"] * r["steps"] / r["loop"] for r in rs]
             pw = [r["n"] * r["steps"] / r["wall"] for r in rs]
             m, lo, hi = stats(pss)
-            med[(name, key)] = m
-            L.append("| %s | %s %s | %s | %s | %s | %.2f | %.2f | %s |" % (
-                name, key, label, fmt_e(m), fmt_e(lo), fmt_e(hi), statistics.median(r["loop"] for r in rs),
+            med[(name, np, key)] = m
+            L.append("| %s | %d | %s %s | %s | %s | %s | %.2f | %.2f | %s |" % (
+                name, np, key, label, fmt_e(m), fmt_e(lo), fmt_e(hi), statistics.median(r["loop"] for r in rs),
                 statistics.median(r["wall"] for r in rs), fmt_e(statistics.median(pw))))
     L.append("")
     L.append("Loop times: LIGGGHTS's `Loop time of` (excludes its set-up: read_data, first neighbour build); "
@@ -507,36 +537,38 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
              "frames, the final checkpoint). The process wall time covers everything, start-up and input "
              "reading included.\n")
     L.append("## Ratios (medians of particle-steps/s)\n")
-    L.append("| state | slagdem / LIGGGHTS core (C/B) | slagdem / LIGGGHTS with body force (C/A) | "
-             "LIGGGHTS core / with body force (B/A) |")
-    L.append("|---|---|---|---|")
-    for name in want:
-        if all((name, k) in med for k in "ABC"):
-            L.append("| %s | %.2f | %.2f | %.2f |" % (name, med[(name, "C")] / med[(name, "B")],
-                                                     med[(name, "C")] / med[(name, "A")],
-                                                     med[(name, "B")] / med[(name, "A")]))
+    L.append("| state | processes | slagdem / LIGGGHTS core (C/B) | slagdem / LIGGGHTS with body force (C/A) | "
+             "LIGGGHTS core / with body force (B/A) | speed-up of C on K processes over 1 |")
+    L.append("|---|---|---|---|---|---|")
+    for name, np in groups:
+        if all((name, np, k) in med for k in "ABC"):
+            one = med.get((name, 1, "C"))
+            L.append("| %s | %d | %.2f | %.2f | %.2f | %s |" % (name, np, med[(name, np, "C")] / med[(name, np, "B")],
+                                                              med[(name, np, "C")] / med[(name, np, "A")],
+                                                              med[(name, np, "B")] / med[(name, np, "A")],
+                                                              "%.2f" % (med[(name, np, "C")] / one) if one else "-"))
     L.append("")
 
     # LIGGGHTS breakdown
     L.append("## LIGGGHTS's own time breakdown (% of its loop time, median over the runs)\n")
-    L.append("| state | program | Pair | Neigh | Comm | Output | Modify | Other |")
-    L.append("|---|---|---|---|---|---|---|---|")
-    for name in want:
+    L.append("| state | processes | program | Pair | Neigh | Comm | Output | Modify | Other |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for name, np in groups:
         for key in "AB":
-            rs = [r for r in runs if r["state"] == name and r["prog"] == key]
+            rs = of(name, np, key)
             if not rs:
                 continue
             cells = []
             for part in ("Pair", "Neigh", "Comm", "Output", "Modify", "Other"):
                 v = [r["breakdown"][part][1] for r in rs if part in r["breakdown"]]
                 cells.append("%.1f" % statistics.median(v) if v else "-")
-            L.append("| %s | %s | %s |" % (name, key, " | ".join(cells)))
+            L.append("| %s | %d | %s | %s |" % (name, np, key, " | ".join(cells)))
     L.append("\nLIGGGHTS 3.8's table has no `Modify` line (\"-\"): the fixes -- `nve/sphere`, the cylinder wall "
              "(`wall/gran`) and `addforce` (with the atom-style variables evaluated every step in A) -- are in "
              "`Other`.\n")
 
     # memory
-    L.append("## Peak memory (peak RSS of the process, `/usr/bin/time -f %M`)\n")
+    L.append("## Peak memory (peak RSS of the process, `/usr/bin/time -f %M`; one-process runs)\n")
     L.append("Bytes per particle = peak RSS / particles; this **includes each program's fixed overhead** "
              "(binary, libraries, start-up buffers). The marginal cost is the difference between the "
              "60,500-particle wall-layer runs and a small run of the 6,050-particle slice state (%d steps) "
@@ -545,7 +577,7 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
     L.append("|---|---|---|---|")
     for name in want:
         for key, label in PROGRAMS:
-            rs = [r for r in runs if r["state"] == name and r["prog"] == key]
+            rs = of(name, 1, key)
             if rs:
                 kb = statistics.median(r["rss_kb"] for r in rs)
                 L.append("| %s | %s | %.1f | %.0f |" % (name, key, kb / 1024, kb * 1024 / rs[0]["n"]))
@@ -554,7 +586,7 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
                  "marginal bytes / particle |")
         L.append("|---|---|---|---|")
         for r in small:
-            rs = [x for x in runs if x["state"] == "wall-layer" and x["prog"] == r["prog"]]
+            rs = of("wall-layer", 1, r["prog"])
             if rs:
                 kb = statistics.median(x["rss_kb"] for x in rs)
                 L.append("| %s | %.1f | %.1f | %.0f |" % (r["prog"], r["rss_kb"] / 1024, kb / 1024,
@@ -563,26 +595,27 @@ def build_report(args, want, states, runs, small, mach, sd_sha, lg_sha, lg_ver, 
 
     # same-work check and load
     L.append("## Same work? (kinetic energy after the last step, first run of each program)\n")
-    L.append("| state | program | atoms at end | KE_t J | KE_r J | slagdem contacts pp / wall |")
-    L.append("|---|---|---|---|---|---|")
-    for name in want:
+    L.append("| state | processes | program | atoms at end | KE_t J | KE_r J | slagdem contacts pp / wall |")
+    L.append("|---|---|---|---|---|---|---|")
+    for name, np in groups:
         for key, label in PROGRAMS:
-            rs = [r for r in runs if r["state"] == name and r["prog"] == key]
+            rs = of(name, np, key)
             if rs:
                 r = rs[0]
                 c = "%s / %s" % (r.get("pair_contacts"), r.get("wall_contacts")) if key == "C" else ""
-                L.append("| %s | %s | %s | %.6e | %.6e | %s |" % (name, key, r["atoms_end"], r["ke_t"], r["ke_r"], c))
+                L.append("| %s | %d | %s | %s | %.6e | %.6e | %s |" % (name, np, key, r["atoms_end"], r["ke_t"],
+                                                                      r["ke_r"], c))
     L.append("\nA and C should agree closely (same physics; slagdem runs the case's `history` tangential model, "
              "LIGGGHTS its own bookkeeping, which differs only for re-contacts before a list rebuild). "
              "B has no body force, so its energy differs by design.\n")
     L.append("## Machine load before each run\n")
     L.append("1-min load average (includes the previous run's own load) and the share of all cores busy "
              "during the 1 s just before the run (other processes).\n")
-    L.append("| run | state | load avg 1 min | cores busy just before |")
-    L.append("|---|---|---|---|")
+    L.append("| run | state | processes | load avg 1 min | cores busy just before |")
+    L.append("|---|---|---|---|---|")
     for r in runs:
-        L.append("| %s%d | %s | %.2f | %.0f%% |" % (r["prog"], r["rep"], r["state"], r["load_before"][0],
-                                                    100 * r["busy_before"]))
+        L.append("| %s%d | %s | %d | %.2f | %.0f%% |" % (r["prog"], r["rep"], r["state"], r.get("np", 1),
+                                                         r["load_before"][0], 100 * r["busy_before"]))
     busy = max(r["busy_before"] for r in runs) if runs else 0
     L.append("\nLargest share busy just before a run: %.0f%% of %s cores (one core = %.0f%%)."
              % (100 * busy, mach["nproc"], 100.0 / (mach["nproc"] or 1)))
