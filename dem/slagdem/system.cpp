@@ -176,7 +176,7 @@ class ForceEngineImpl final : public ForceEngine {
   // One particle against one wall: n points from the wall into the particle, s is the
   // centre's distance to the wall.
   static void wall_contact(System& s, Particles& p, std::size_t i, int wall, const Vec3& n, double dist,
-                           const contact::PairCoeffs& pc, ContactCounts& cc) {
+                           const contact::PairCoeffs& pc, ContactCounts& cc, std::uint8_t* loaded) {
     const double ri = p.radius[i];
     if (dist >= ri) {
       if (p.wall_slot_of(i, wall) != kNoWallSlot) p.wall_release(i, wall);  // the contact just ended
@@ -213,24 +213,25 @@ class ForceEngineImpl final : public ForceEngine {
     const ContactResult r = M::evaluate(pc, c, hist, s.dt);
     p.f[i] += r.f_i;
     p.torque[i] += r.torque_i;
-    s.loaded_forces(p.size())[i] = 1;
+    loaded[i] = 1;
   }
 
   void wall_loop(System& s, Particles& p, ContactCounts& cc) {
     const Geometry& g = s.geometry();
     const int wm = s.wall_material_index;
     const contact::PairTable& table = s.pairs();
+    std::uint8_t* const loaded = s.loaded_forces(p.size());
     for (const std::uint32_t i : s.near_cylinder) {
       const Vec3& x = p.x[i];
       const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
       const double dist = g.cylinder_radius - rho;
       Vec3 n = rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0);
-      wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc);
+      wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc, loaded);
     }
     for (const std::uint32_t i : s.near_zmin)
-      wall_contact(s, p, i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min, table(p.material[i], wm), cc);
+      wall_contact(s, p, i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min, table(p.material[i], wm), cc, loaded);
     for (const std::uint32_t i : s.near_zmax)
-      wall_contact(s, p, i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z(), table(p.material[i], wm), cc);
+      wall_contact(s, p, i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z(), table(p.material[i], wm), cc, loaded);
   }
 };
 
