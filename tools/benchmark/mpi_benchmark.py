@@ -59,13 +59,19 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-def run_slagdem(args, state, np, wd):
+def run_folder(args, state, wd):
+    """wd with the benchmark case of `state` written into it and no output folder yet: (case, out)."""
     os.makedirs(wd, exist_ok=True)
     case = os.path.join(wd, "case.yaml")
     benchmark.write_slagdem_case(case, state, args.steps)
     out = os.path.join(wd, "out")
     if os.path.exists(out):
         shutil.rmtree(out)
+    return case, out
+
+
+def run_slagdem(args, state, np, wd):
+    case, out = run_folder(args, state, wd)
     cmd = ([] if np == 1 else shlex.split(args.mpirun) + ["-np", str(np)]) + [args.slagdem_copy, "run", case, "--out",
                                                                                out, "--quiet"]
     with open(os.path.join(wd, "command.txt"), "w") as f:
@@ -95,12 +101,7 @@ def run_independent(args, state, k, wd):
     procs, outs = [], []
     for c in range(k):
         d = os.path.join(wd, "copy%d" % c)
-        os.makedirs(d, exist_ok=True)
-        case = os.path.join(d, "case.yaml")
-        benchmark.write_slagdem_case(case, state, args.steps)
-        out = os.path.join(d, "out")
-        if os.path.exists(out):
-            shutil.rmtree(out)
+        case, out = run_folder(args, state, d)
         cmd = ["taskset", "-c", str(c % os.cpu_count()), args.slagdem_copy, "run", case, "--out", out, "--quiet"]
         procs.append(subprocess.Popen(cmd, cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         outs.append(out)
