@@ -210,11 +210,7 @@ void Domain::select_ghosts(const std::vector<std::uint32_t>& needed, std::size_t
       if (m >= send_index_[r].size()) throw std::logic_error("select_ghosts: a process asked for a ghost it was not sent");
     send_buf_[r].resize(9 * send_pick_[r].size());
   }
-  updated_ = 0;
-  for (std::size_t r = 0; r < recv_peers_.size(); ++r) {
-    recv_buf_[r].resize(9 * recv_pick_[r].size());
-    updated_ += recv_pick_[r].size();
-  }
+  for (std::size_t r = 0; r < recv_peers_.size(); ++r) recv_buf_[r].resize(9 * recv_pick_[r].size());
   all_ghosts_ = false;
 }
 

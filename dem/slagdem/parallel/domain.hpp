@@ -58,7 +58,6 @@ class Domain {
   // it needs. The others keep the values of their last update. Collective. (exchange_ghosts
   // starts with every ghost needed.)
   void select_ghosts(const std::vector<std::uint32_t>& needed, std::size_t n_owned);
-  std::size_t updated_ghost_count() const { return all_ghosts_ ? ghosts_ : updated_; }
 
   std::size_t ghost_count() const { return ghosts_; }
   std::int64_t migrated() const { return migrated_; }  // particles sent away, cumulative
@@ -77,7 +76,6 @@ class Domain {
   // recv_peers_[k] to receive
   bool all_ghosts_ = true;
   std::vector<std::vector<std::uint32_t>> send_pick_, recv_pick_;
-  std::size_t updated_ = 0;
   std::size_t ghosts_ = 0;
   std::int64_t migrated_ = 0;
 };
