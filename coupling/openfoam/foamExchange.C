@@ -10,26 +10,29 @@ namespace slagdem
 void setExchangeFields
 (
     const ::slagdem::coupling::ExchangeFields& ex,
+    const foamCellMesh& cells,
     volScalarField& alpha,
     volScalarField& Ksl,
     volVectorField& Us
 )
 {
-    const label n = alpha.mesh().nCells();
+    const label n = label(cells.n_cells());
     if (label(ex.alpha.size()) != n || label(ex.K.size()) != n || label(ex.Us.size()) != n)
     {
         FatalErrorInFunction
             << "the coupling's exchange fields have " << label(ex.alpha.size())
             << " cells, the mesh " << n << exit(FatalError);
     }
+    const labelList& global = cells.globalCell();
     scalarField& a = alpha.primitiveFieldRef();
     scalarField& k = Ksl.primitiveFieldRef();
     vectorField& u = Us.primitiveFieldRef();
-    for (label c = 0; c < n; ++c)
+    forAll(a, c)
     {
-        a[c] = ex.alpha[c];
-        k[c] = ex.K[c];
-        const auto& v = ex.Us[c];
+        const label g = global[c];
+        a[c] = ex.alpha[g];
+        k[c] = ex.K[g];
+        const auto& v = ex.Us[g];
         u[c] = vector(v.x(), v.y(), v.z());
     }
     alpha.correctBoundaryConditions();
@@ -37,14 +40,14 @@ void setExchangeFields
     Us.correctBoundaryConditions();
 }
 
-void copyCellValues(const volVectorField& U, std::vector<::slagdem::coupling::Vec3>& out)
+void copyCellValues
+(
+    const volVectorField& U,
+    const foamCellMesh& cells,
+    std::vector<::slagdem::coupling::Vec3>& out
+)
 {
-    const vectorField& u = U.primitiveField();
-    out.resize(u.size());
-    forAll(u, c)
-    {
-        out[c] = ::slagdem::coupling::Vec3(u[c].x(), u[c].y(), u[c].z());
-    }
+    cells.toGlobal(U.primitiveField(), out);
 }
 
 vector exchangeMomentum
@@ -64,6 +67,7 @@ vector exchangeMomentum
             sum += V[c]*Ksl[c]*(Us[c] - U[c])*dt;
         }
     }
+    reduce(sum, sumOp<vector>());
     return sum;
 }
 
@@ -75,6 +79,7 @@ scalar solidVolume(const volScalarField& alpha)
     {
         sum += (1 - alpha[c])*V[c];
     }
+    reduce(sum, sumOp<scalar>());
     return sum;
 }
 

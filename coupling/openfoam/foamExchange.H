@@ -12,26 +12,34 @@
 #include "volFields.H"
 
 #include "slagdem/coupling/coupling_loop.hpp"
+#include "foamCellMesh.H"
 
 namespace Foam
 {
 namespace slagdem
 {
 
-//- alpha, Ksl and Us of the cells from the coupling's exchange fields (boundary values updated)
+//- alpha, Ksl and Us of this processor's cells from the coupling's exchange fields (arrays of
+//  all cells, see foamCellMesh; boundary values updated)
 void setExchangeFields
 (
     const ::slagdem::coupling::ExchangeFields& ex,
+    const foamCellMesh& cells,
     volScalarField& alpha,
     volScalarField& Ksl,
     volVectorField& Us
 );
 
-//- The cell values of a field as the coupling's vectors
-void copyCellValues(const volVectorField& U, std::vector<::slagdem::coupling::Vec3>& out);
+//- The cell values of a field as the coupling's vectors (of all cells, on every processor)
+void copyCellValues
+(
+    const volVectorField& U,
+    const foamCellMesh& cells,
+    std::vector<::slagdem::coupling::Vec3>& out
+);
 
 //- The momentum the gas received from the particles over a gas step dt [kg m/s]:
-//  sum_c V_c Ksl_c (Us_c - U_c) dt, with the U of the step
+//  sum_c V_c Ksl_c (Us_c - U_c) dt, with the U of the step (all processors)
 vector exchangeMomentum
 (
     const volScalarField& Ksl,
@@ -40,7 +48,7 @@ vector exchangeMomentum
     const scalar dt
 );
 
-//- The solid volume on the mesh, sum_c (1 - alpha_c) V_c [m^3]
+//- The solid volume on the mesh, sum_c (1 - alpha_c) V_c [m^3] (all processors)
 scalar solidVolume(const volScalarField& alpha);
 
 } // namespace slagdem

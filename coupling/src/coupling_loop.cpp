@@ -1,7 +1,9 @@
 // The exchange loop (see coupling_loop.hpp for the scheme and its bookkeeping).
 #include "slagdem/coupling/coupling_loop.hpp"
 
+#include <algorithm>
 #include <sstream>
+#include <string>
 #include <stdexcept>
 
 namespace slagdem::coupling {
@@ -16,7 +18,7 @@ const char* to_string(Interpolation m) { return m == Interpolation::Cell ? "cell
 
 void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
   CouplingLoop& L = loop_;
-  if (p.n != L.b_.size())
+  if (!L.by_id_ && p.n != L.b_.size())
     throw std::logic_error("FluidForce: the particle count changed inside a coupling interval");
   const CouplingSettings& s = L.settings_;
   const Vec3* u = L.u_old_.data();
@@ -26,7 +28,9 @@ void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
   in.rho_g = s.gas.density;
   in.mu_g = s.gas.viscosity;
   for (std::size_t i = 0; i < p.n; ++i) {
-    const CellId c = L.vf_.particle_cell[i];
+    const std::size_t key = L.key(p, i);
+    const CellId c = L.cell_of_key_[key];
+    if (c == kNoCell) throw std::logic_error("FluidForce: a particle that was not located at the interval's start");
     const Vec3 ug = interpolate(L.mesh_, s.interpolation, u, p.x[i], c);
     const Vec3 w = ug - p.v[i];
     in.diameter = 2.0 * p.radius[i];
@@ -34,8 +38,8 @@ void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
     in.alpha = L.vf_.alpha[static_cast<std::size_t>(c)];
     const double beta = effective_beta(s.model, L.law_->beta(in), in.alpha);
     const Vec3 fd = beta * w;
-    L.b_[i] += beta * dt;
-    L.impulse_[i] += fd * dt;
+    L.b_[key] += beta * dt;
+    L.impulse_[key] += fd * dt;
     Vec3 f = fd;
     if (s.model == InteractionModel::A) {
       if (grad_p) f -= sphere_volume(p.radius[i]) * grad_p[c];
@@ -56,6 +60,25 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
     throw std::invalid_argument("coupling: dem_steps_per_drag must be >= 1 and divide dem_steps_per_gas_step");
   if (!(settings_.gas.density > 0.0) || !(settings_.gas.viscosity > 0.0))
     throw std::invalid_argument("coupling: need gas density > 0 and viscosity > 0");
+  by_id_ = mesh_.processes().parallel();
+  if (by_id_) {
+    const ParticleArrays p = dem_.particles();
+    if (p.n > 0 && p.id == nullptr) throw std::logic_error("coupling on several processes: the DEM gives no particle ids");
+    std::int64_t top = -1;
+    double count = static_cast<double>(p.n);
+    for (std::size_t i = 0; i < p.n; ++i) {
+      if (p.id[i] < 0) throw std::invalid_argument("coupling: a particle with a negative id");
+      top = std::max(top, p.id[i]);
+    }
+    mesh_.processes().max(&top, 1);
+    mesh_.processes().sum(&count, 1);
+    // per-particle sums are kept in arrays indexed by id on every process
+    if (static_cast<double>(top) >= 4.0 * count + 1024.0)
+      throw std::invalid_argument("coupling on several processes: the particle ids must be about 0 .. n-1 (the "
+                                  "largest is " + std::to_string(top) + " for " + std::to_string(static_cast<long long>(count)) +
+                                  " particles)");
+    n_keys_ = static_cast<std::size_t>(top + 1);
+  }
   refresh_void_fraction();
 }
 
@@ -67,35 +90,51 @@ void CouplingLoop::refresh_void_fraction() {
       << " (alpha = " << vf_.min_alpha << "); use a coarser gas mesh or the 'divided' void fraction";
     throw std::runtime_error(s.str());
   }
+  const ParticleArrays p = dem_.particles();
+  if (!by_id_) {
+    n_keys_ = p.n;
+    cell_of_key_ = vf_.particle_cell;
+    return;
+  }
+  cell_of_key_.assign(n_keys_, kNoCell);
+  for (std::size_t i = 0; i < p.n; ++i) cell_of_key_[static_cast<std::size_t>(p.id[i])] = vf_.particle_cell[i];
+  mesh_.processes().max(cell_of_key_.data(), n_keys_);
 }
 
 IntervalReport CouplingLoop::advance() {
+  const Processes& procs = mesh_.processes();
   const std::size_t nc = mesh_.n_cells();
-  const ParticleArrays p0 = dem_.particles();
-  if (p0.n != vf_.particle_cell.size()) refresh_void_fraction();  // particles were added or removed
-  const std::size_t n = p0.n;
+  if (!by_id_ && dem_.particles().n != n_keys_) refresh_void_fraction();  // particles were added or removed
   const Vec3* ug = gas_.velocity();
   u_old_.assign(ug, ug + nc);
-  b_.assign(n, 0.0);
-  impulse_.assign(n, Vec3::Zero());
+  b_.assign(n_keys_, 0.0);
+  impulse_.assign(n_keys_, Vec3::Zero());
 
   // 1. N DEM steps with u^n, alpha^n
   const int m = settings_.dem_steps_per_drag;
   for (int k = 0; k < settings_.dem_steps_per_gas_step / m; ++k) dem_.step(settings_.dem_dt * m, fluid_);
 
-  // 2. exchange fields from the interval's sums
+  // 2. exchange fields from the interval's sums (of all processes: a particle that changed process
+  // during the interval has parts of its sums on both)
   const double dtg = gas_dt();
   std::vector<double> bsum(nc, 0.0);
   std::vector<Vec3> isum(nc, Vec3::Zero());
   IntervalReport rep;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::size_t>(vf_.particle_cell[i]);
-    bsum[c] += b_[i];
-    isum[c] += impulse_[i];
-    rep.dem_impulse += impulse_[i];
+  for (std::size_t k = 0; k < n_keys_; ++k) {
+    if (cell_of_key_[k] == kNoCell) continue;
+    const auto c = static_cast<std::size_t>(cell_of_key_[k]);
+    bsum[c] += b_[k];
+    isum[c] += impulse_[k];
+    rep.dem_impulse += impulse_[k];
   }
-  const std::vector<CellId> cells = vf_.particle_cell;  // this interval's cells (for the kick)
-  refresh_void_fraction();                              // alpha^{n+1} at the new positions
+  if (procs.parallel()) {
+    procs.sum(bsum.data(), nc);
+    procs.sum(isum.data()->data(), 3 * nc);
+    procs.sum(rep.dem_impulse.data(), 3);
+    procs.sum(b_.data(), n_keys_);  // each particle's whole B_p, for its kick
+  }
+  const std::vector<CellId> cells = cell_of_key_;  // this interval's cells (for the kick)
+  refresh_void_fraction();                         // alpha^{n+1} at the new positions
   ex_.alpha.assign(nc, 1.0);
   ex_.K.assign(nc, 0.0);
   ex_.Us.assign(nc, Vec3::Zero());
@@ -124,14 +163,17 @@ IntervalReport CouplingLoop::advance() {
   }
   // 4. the kick: the particles' drag with the u^{n+1} the gas solved for
   const ParticleArrays p1 = dem_.particles();
-  dv_.assign(n, Vec3::Zero());
-  rep.particle_drag_impulse = rep.dem_impulse;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::size_t>(cells[i]);
-    const Vec3 di = b_[i] * (un[c] - u_old_[c]);
+  dv_.assign(p1.n, Vec3::Zero());
+  Vec3 kicks = Vec3::Zero();
+  for (std::size_t i = 0; i < p1.n; ++i) {
+    const std::size_t k = key(p1, i);
+    const auto c = static_cast<std::size_t>(cells[k]);
+    const Vec3 di = b_[k] * (un[c] - u_old_[c]);
     dv_[i] = di / p1.mass[i];
-    rep.particle_drag_impulse += di;
+    kicks += di;
   }
+  procs.sum(kicks.data(), 3);
+  rep.particle_drag_impulse = rep.dem_impulse + kicks;
   dem_.add_velocity(dv_.data());
   return rep;
 }

@@ -7,6 +7,11 @@
 
 namespace slagdem::coupling {
 
+const Processes& one_process() {
+  static const Processes one;
+  return one;
+}
+
 Stencil CellMesh::interpolation_stencil(const Vec3& /*x*/, CellId cell) const {
   Stencil s;
   s.cell[0] = cell;

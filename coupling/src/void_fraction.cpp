@@ -2,6 +2,7 @@
 #include "slagdem/coupling/void_fraction.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,22 +39,53 @@ const std::vector<Vec3>& divided_unit_points() {
 
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
                            VoidFraction& out) {
+  const Processes& procs = mesh.processes();
   const std::size_t nc = mesh.n_cells();
   out.alpha.assign(nc, 1.0);
   out.solid_volume.assign(nc, 0.0);
   out.particle_cell.assign(p.n, kNoCell);
   out.reassigned_points = 0;
-  const std::vector<Vec3>& unit = divided_unit_points();
-  const double n_parts = static_cast<double>(unit.size());
+
+  // 1. the cells of the centres (on several processes: first in this process's part of the mesh,
+  // then, for the rest, in the other parts)
+  std::vector<Vec3> miss;
+  std::vector<std::size_t> miss_of;
   for (std::size_t i = 0; i < p.n; ++i) {
     const CellId c = mesh.find_cell(p.x[i]);
-    if (c == kNoCell) {
-      std::ostringstream s;
-      s << "void fraction: particle " << i << " at (" << p.x[i][0] << ", " << p.x[i][1] << ", "
-        << p.x[i][2] << ") is outside the gas mesh";
-      throw std::runtime_error(s.str());
-    }
     out.particle_cell[i] = c;
+    if (c == kNoCell) {
+      miss.push_back(p.x[i]);
+      miss_of.push_back(i);
+    }
+  }
+  std::vector<CellId> found;
+  mesh.find_remote(miss, found);
+  std::int64_t outside = -1;
+  for (std::size_t k = 0; k < miss.size(); ++k) {
+    out.particle_cell[miss_of[k]] = found[k];
+    if (found[k] == kNoCell && outside < 0) outside = static_cast<std::int64_t>(miss_of[k]);
+  }
+  std::int64_t any_outside = outside >= 0 ? 1 : 0;
+  procs.max(&any_outside, 1);  // every process stops
+  if (any_outside != 0) {
+    std::ostringstream s;
+    if (outside >= 0) {
+      const auto i = static_cast<std::size_t>(outside);
+      s << "void fraction: particle " << (p.id ? p.id[i] : outside) << " at (" << p.x[i][0] << ", " << p.x[i][1]
+        << ", " << p.x[i][2] << ") is outside the gas mesh";
+    } else {
+      s << "void fraction: a particle of another process is outside the gas mesh";
+    }
+    throw std::runtime_error(s.str());
+  }
+
+  // 2. the shares
+  const std::vector<Vec3>& unit = divided_unit_points();
+  const double n_parts = static_cast<double>(unit.size());
+  miss.clear();
+  miss_of.clear();
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const CellId c = out.particle_cell[i];
     const double vp = sphere_volume(p.radius[i]);
     if (model == VoidFractionModel::Centre) {
       out.solid_volume[static_cast<std::size_t>(c)] += vp;
@@ -62,16 +94,37 @@ void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const 
     const double share = vp / n_parts;
     double given = 0.0;
     for (std::size_t k = 1; k < unit.size(); ++k) {
-      CellId ck = mesh.find_cell(p.x[i] + p.radius[i] * unit[k]);
+      const Vec3 xk = p.x[i] + p.radius[i] * unit[k];
+      const CellId ck = mesh.find_cell(xk);
       if (ck == kNoCell) {
-        ck = c;
-        ++out.reassigned_points;
+        miss.push_back(xk);
+        miss_of.push_back(i);
+      } else {
+        out.solid_volume[static_cast<std::size_t>(ck)] += share;
       }
-      out.solid_volume[static_cast<std::size_t>(ck)] += share;
       given += share;
     }
     out.solid_volume[static_cast<std::size_t>(c)] += vp - given;  // the centre's part: exactly the rest
   }
+  if (model == VoidFractionModel::Divided) {
+    mesh.find_remote(miss, found);
+    for (std::size_t k = 0; k < miss.size(); ++k) {
+      const std::size_t i = miss_of[k];
+      CellId ck = found[k];
+      if (ck == kNoCell) {  // beyond the wall: to the centre's cell
+        ck = out.particle_cell[i];
+        ++out.reassigned_points;
+      }
+      out.solid_volume[static_cast<std::size_t>(ck)] += sphere_volume(p.radius[i]) / n_parts;
+    }
+  }
+  if (procs.parallel()) {
+    procs.sum(out.solid_volume.data(), nc);
+    double reassigned = static_cast<double>(out.reassigned_points);
+    procs.sum(&reassigned, 1);
+    out.reassigned_points = static_cast<std::size_t>(reassigned);
+  }
+
   out.min_alpha = 1.0;
   out.min_alpha_cell = kNoCell;
   for (std::size_t c = 0; c < nc; ++c) {

@@ -176,7 +176,7 @@ fileName couplingProperties::demCasePath(const Time& runTime) const
 {
     fileName path(demCase_);
     path.expand();
-    if (!path.isAbsolute()) path = runTime.path()/path;
+    if (!path.isAbsolute()) path = runTime.globalPath()/path;  // the case, not processorN
     return path;
 }
 
@@ -184,7 +184,7 @@ fileName couplingProperties::demOutputPath(const Time& runTime) const
 {
     fileName path(demOutput_);
     path.expand();
-    if (!path.isAbsolute()) path = runTime.path()/path;
+    if (!path.isAbsolute()) path = runTime.globalPath()/path;  // the case, not processorN
     return path;
 }
 

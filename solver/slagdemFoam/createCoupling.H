@@ -12,6 +12,19 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
 {
     const dictionary& cdict = coupling;
     const fileName demPath(coupling.demCasePath(runTime));
+    if (Pstream::parRun())
+    {
+        // the DEM is decomposed among the same processes (its own azimuthal sectors)
+        ::slagdem::bridge::DemRun::join_host_mpi();
+        if (::slagdem::bridge::DemRun::process_count() != Pstream::nProcs())
+        {
+            FatalErrorInFunction
+                << "the DEM runs on " << ::slagdem::bridge::DemRun::process_count()
+                << " processes, the gas on " << Pstream::nProcs()
+                << ": slagdemFoam was built without MPI for the DEM (CMake option SLAGDEM_MPI)"
+                << nl << exit(FatalError);
+        }
+    }
     try
     {
         dem = ::slagdem::bridge::DemRun::open(demPath);
@@ -102,11 +115,14 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     settings.gas.density = rhoGas.value();
     settings.gas.viscosity = rhoGas.value()*gMax(laminarTransport.nu()().primitiveField());
 
-    Foam::slagdem::copyCellValues(U, gas.u);
+    Foam::slagdem::copyCellValues(U, *couplingMesh, gas.u);
     gas.withGradP = settings.model == ::slagdem::coupling::InteractionModel::A;
     if (gas.withGradP)
     {
-        Foam::slagdem::copyCellValues(volVectorField("gradp", rhoGas*fvc::grad(p)), gas.gradP);
+        Foam::slagdem::copyCellValues
+        (
+            volVectorField("gradp", rhoGas*fvc::grad(p)), *couplingMesh, gas.gradP
+        );
     }
     demStepper.reset(new Foam::slagdem::bridgeStepper(*dem));
     try
@@ -124,25 +140,32 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     {
         particleVolume += ::slagdem::coupling::sphere_volume(r);
     }
+    reduce(particleVolume, sumOp<scalar>());
+    const label nParticles(dem->total_size());
 
     // the gas starts with the void fraction of the particles' initial positions (two-way)
     if (settings.two_way)
     {
         ::slagdem::coupling::ExchangeFields ex0;
         ex0.alpha = couplingLoop->void_fraction().alpha;
-        ex0.K.assign(mesh.nCells(), 0.0);
-        ex0.Us.assign(mesh.nCells(), ::slagdem::coupling::Vec3::Zero());
-        Foam::slagdem::setExchangeFields(ex0, alpha, Ksl, Us);
+        ex0.K.assign(couplingMesh->n_cells(), 0.0);
+        ex0.Us.assign(couplingMesh->n_cells(), ::slagdem::coupling::Vec3::Zero());
+        Foam::slagdem::setExchangeFields(ex0, *couplingMesh, alpha, Ksl, Us);
         alpha.oldTime().primitiveFieldRef() = alpha.primitiveField();
         alpha.oldTime().correctBoundaryConditions();
         alphaf = fvc::interpolate(alpha);
         alphaPhi = alphaf*phi;
     }
 
-    Info<< "DEM: " << dem->name().c_str() << " from " << demPath << ", " << label(dem->size())
+    if (Pstream::parRun())
+    {
+        Info<< "DEM and gas on " << Pstream::nProcs() << " processes (the DEM in azimuthal sectors,"
+            << " the gas as decomposed)" << nl;
+    }
+    Info<< "DEM: " << dem->name().c_str() << " from " << demPath << ", " << nParticles
         << " particles (volume " << particleVolume << " m^3), dt " << dem->dt()
         << " s; run folder " << outDir << nl
-        << "Coupling mesh: " << mesh.nCells() << " cells, wall radius " << Rmesh
+        << "Coupling mesh: " << label(couplingMesh->n_cells()) << " cells, wall radius " << Rmesh
         << " m, z [" << couplingMesh->zMin() << ", " << couplingMesh->zMax() << "] m"
         << (couplingMesh->periodicZ() ? " periodic" : "") << nl
         << "Gas: rho " << settings.gas.density << " kg/m^3, mu " << settings.gas.viscosity

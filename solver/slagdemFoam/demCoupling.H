@@ -41,6 +41,7 @@ public:
         p.v = reinterpret_cast<const cpl::Vec3*>(dem_.v().data);
         p.radius = dem_.radius().data;
         p.mass = dem_.mass().data;
+        p.id = dem_.id().data;
         return p;
     }
 

@@ -49,7 +49,7 @@ int main(int argc, char *argv[])
 
         if (exchange)
         {
-            Foam::slagdem::setExchangeFields(*exchange, alpha, Ksl, Us);
+            Foam::slagdem::setExchangeFields(*exchange, *couplingMesh, alpha, Ksl, Us);
             if (gMin(alpha.primitiveField()) < coupling.alphaMin())
             {
                 FatalErrorInFunction
@@ -84,10 +84,13 @@ int main(int argc, char *argv[])
     gas.step = [&](const ::slagdem::coupling::ExchangeFields& ex)
     {
         gasStep(&ex);
-        Foam::slagdem::copyCellValues(U, gas.u);
+        Foam::slagdem::copyCellValues(U, *couplingMesh, gas.u);
         if (gas.withGradP)
         {
-            Foam::slagdem::copyCellValues(volVectorField("gradp", rhoGas*fvc::grad(p)), gas.gradP);
+            Foam::slagdem::copyCellValues
+            (
+                volVectorField("gradp", rhoGas*fvc::grad(p)), *couplingMesh, gas.gradP
+            );
         }
     };
 

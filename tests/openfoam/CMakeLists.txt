@@ -13,11 +13,19 @@ foreach(group LaminarProfile SwirlDrive Exchange BadInput)
 endforeach()
 
 # the coupled runs (slagdemFoam + the DEM) on the quick cases of cases/coupled/
-foreach(group Quick VoidFraction OneWay BadDemInput)
+# (Parallel: the decomposed quick cases on 2 processes, when the DEM has MPI built in)
+set(coupled_groups Quick VoidFraction OneWay BadDemInput)
+if(SLAGDEM_WITH_MPI)
+  list(APPEND coupled_groups Parallel)
+endif()
+foreach(group ${coupled_groups})
   add_test(NAME openfoam_coupled_${group}
            COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_coupled.${group}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(openfoam_coupled_${group} PROPERTIES
-    ENVIRONMENT "SLAGDEM_FOAM=$<TARGET_FILE:slagdemFoam>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};SLAGDEM_WORK=${CMAKE_CURRENT_BINARY_DIR}/work;${SLAGDEM_FOAM_ENVIRONMENT};PYTHONDONTWRITEBYTECODE=1"
-    LABELS openfoam TIMEOUT 600)
+    ENVIRONMENT "SLAGDEM_FOAM=$<TARGET_FILE:slagdemFoam>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};SLAGDEM_WORK=${CMAKE_CURRENT_BINARY_DIR}/work;${SLAGDEM_FOAM_ENVIRONMENT};PYTHONDONTWRITEBYTECODE=1;MPIRUN=${MPIEXEC_EXECUTABLE} --oversubscribe;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+    LABELS openfoam TIMEOUT 900)
 endforeach()
+if(SLAGDEM_WITH_MPI)
+  set_tests_properties(openfoam_coupled_Parallel PROPERTIES PROCESSORS 2)
+endif()

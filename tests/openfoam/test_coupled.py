@@ -13,6 +13,8 @@ Environment as test_slagdemfoam.py: SLAGDEM_FOAM, SLAGDEM_SOURCE, SLAGDEM_WORK, 
   particles' volume sum 4/3 pi r^3 (from final_state.csv) to 1e-10, for centre and divided.
 - OneWay: the gas of a one-way run is the gas of an uncoupled run (the same fields, digit for digit),
   and the particles are dragged.
+- Parallel: each quick case decomposed on 2 processes (gas and DEM) gives the serial run's gas fields
+  and particles (see the class for the tolerances and why).
 - BadDemInput: a DEM case that does not fit the mesh, or is invalid, stops the solver before its
   first step with a FatalIOError naming the entry.
 """
@@ -21,6 +23,7 @@ import glob
 import json
 import math
 import os
+import random
 import re
 import shutil
 import subprocess
@@ -171,6 +174,163 @@ class Quick(unittest.TestCase):
 
     def test_sp_sw(self):
         self.check_regime("sp-sw")
+
+
+def tighten_solvers(d, tolerance="1e-13"):
+    """Linear solvers converged to round-off (absolute tolerance, relTol 0 everywhere)."""
+    path = os.path.join(d, "system", "fvSolution")
+    with open(path) as f:
+        text = f.read()
+    text = re.sub(r"tolerance\s+[^;]*;", f"tolerance {tolerance}; maxIter 2000;", text)
+    text = re.sub(r"relTol\s+[^;]*;", "relTol 0;", text)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def relative_l2(a, b):
+    """|a - b| / |a| over every component of two equally long lists of numbers or tuples."""
+    flat = lambda v: [x for t in v for x in (t if isinstance(t, tuple) else (t,))]  # noqa: E731
+    fa, fb = flat(a), flat(b)
+    assert len(fa) == len(fb)
+    den = math.sqrt(sum(x * x for x in fa))
+    num = math.sqrt(sum((x - y) ** 2 for x, y in zip(fa, fb)))
+    return num / den if den > 0 else num
+
+
+def final_state(d):
+    with open(os.path.join(d, "dem", "final_state.csv")) as f:
+        return list(csv.DictReader(f))
+
+
+def energies(d):
+    with open(os.path.join(d, "dem", "energy.csv")) as f:
+        return [(int(r["step"]), float(r["kinetic_energy"])) for r in csv.DictReader(f)]
+
+
+class Parallel(unittest.TestCase):
+    """The decomposed quick case on 2 processes (Allrun -np 2: decomposePar, slagdemFoam -parallel with
+    the DEM in azimuthal sectors on the same processes, reconstructPar) against the serial run.
+
+    With the linear solvers converged to round-off (tighten_solvers) every difference left is that of
+    the order of floating-point sums (measured: gas U 1e-13, particle velocities 3e-14, positions 3e-18
+    relative L2): the tolerance 1e-9 catches a particle lost, counted twice or kicked on the wrong
+    process. With the shipped solver settings (tolerance 1e-9/1e-10, relTol 0.01) the processor-wise
+    preconditioners converge to another point within the tolerance (measured 1.1e-7 on U and the particle
+    velocities): they must agree to 1e-5.
+    """
+
+    def pair(self, regime, edit=None, end=END_TIME):
+        ser = quick_case(regime, f"{regime}-serial", edit)
+        par = quick_case(regime, f"{regime}-np2", edit)
+        run([os.path.join(ser, "Allrun")], ser)
+        env_mpirun = os.environ.get("MPIRUN", "mpirun --oversubscribe")
+        p = subprocess.run([os.path.join(par, "Allrun"), "-np", "2"], cwd=par, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL,
+                           env=dict(os.environ, SLAGDEM_FOAM=FOAM, MPIRUN=env_mpirun))
+        self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+        with open(os.path.join(par, "log.slagdemFoam")) as f:
+            self.assertIn("DEM and gas on 2 processes", f.read())
+        self.assertTrue(os.path.isdir(os.path.join(par, "processor1", end)))
+        return ser, par
+
+    def compare(self, regime, ser, par, tol, intervals=QUICK["intervals"], end=END_TIME):
+        n = len(foam_fields.read_internal(os.path.join(ser, end, "p")))
+        worst = {}
+        for field in ("U", "p", "alpha.gas", "Ksl", "Us"):
+            a = foam_fields.read_internal(os.path.join(ser, end, field), n)
+            b = foam_fields.read_internal(os.path.join(par, end, field), n)
+            worst[field] = relative_l2(a, b)
+        A, B = final_state(ser), final_state(par)
+        # every particle exactly once, in id order, on both
+        self.assertEqual([r["id"] for r in A], [r["id"] for r in B])
+        self.assertEqual(len(A), 6050)
+        for name, cols in (("x", ("x", "y", "z")), ("v", ("vx", "vy", "vz"))):
+            worst[name] = relative_l2([tuple(float(r[c]) for c in cols) for r in A],
+                                      [tuple(float(r[c]) for c in cols) for r in B])
+        ea, eb = energies(ser), energies(par)
+        self.assertEqual([s for s, _ in ea], [s for s, _ in eb])
+        worst["K"] = max(abs(a - b) / a for (_, a), (_, b) in zip(ea, eb) if a > 0)
+        print(f"{regime}: serial vs 2 processes, relative L2 " + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
+        for k, v in worst.items():
+            # the pressure is defined up to its level, fixed at one reference cell: it carries the
+            # most of the solver's residual
+            self.assertLess(v, 100 * tol if k == "p" else tol, k)
+        # the exchange stays balanced on 2 processes
+        lines = balance_lines(par)
+        self.assertEqual(len(lines), intervals)
+        for _, P, G in lines:
+            self.assertLess(norm([p + g for p, g in zip(P, G)]) / norm(G), 1e-8)
+
+    def check_converged(self, regime):
+        ser, par = self.pair(regime, tighten_solvers)
+        self.compare(regime, ser, par, 1e-9)
+
+    def test_nsp_nsw(self):
+        self.check_converged("nsp-nsw")
+
+    def test_nsp_sw(self):
+        self.check_converged("nsp-sw")
+
+    def test_sp_nsw(self):
+        self.check_converged("sp-nsw")
+
+    def test_sp_sw(self):
+        self.check_converged("sp-sw")
+
+    def test_moving_particles(self):
+        """Particles that collide and cross between the DEM's sectors inside the coupling intervals.
+
+        SP-SW's particles (cohesive, friction 5e3: the tangential histories matter), started from the
+        quick case's positions with a solid-body rotation of 2000 rad/s about the axis (10 m/s at the
+        insertion radius) plus random velocities of 1 m/s (seeded), for 10 intervals of 100 DEM steps:
+        the neighbour lists are rebuilt and particles change process in the middle of intervals."""
+        base = quick_case("sp-sw", "moving-base")
+        run([os.path.join(base, "Allrun")], base)
+        rng = random.Random(7)
+        rows = final_state(base)
+        start = os.path.join(WORK, "moving-start.csv")
+        with open(start, "w") as f:
+            f.write(",".join(rows[0].keys()) + "\n")
+            for r in rows:
+                x, y = float(r["x"]), float(r["y"])
+                r["vx"] = repr(-2000.0 * y + rng.uniform(-1, 1))
+                r["vy"] = repr(2000.0 * x + rng.uniform(-1, 1))
+                r["vz"] = repr(rng.uniform(-1, 1))
+                f.write(",".join(r.values()) + "\n")
+        intervals = 10
+        end = f"{intervals * DT_GAS:g}"
+
+        def edit(d):
+            tighten_solvers(d)
+            with open(os.path.join(d, "dem.yaml")) as f:
+                text = f.read()
+            text = re.sub(r"insertion:\n(    .*\n)+", f"insertion: {{type: file, path: {start}}}\n", text)
+            text = re.sub(r"steps: \d+", f"steps: {intervals * QUICK['interval']}", text)
+            text = re.sub(r"energy_every: \d+", "energy_every: 100", text)
+            with open(os.path.join(d, "dem.yaml"), "w") as f:
+                f.write(text)
+            path = os.path.join(d, "system", "controlDict")
+            with open(path) as f:
+                text = f.read()
+            text = re.sub(r"^endTime .*$", f"endTime {end};", text, flags=re.M)
+            text = re.sub(r"^writeInterval .*$", f"writeInterval {end};", text, flags=re.M)
+            with open(path, "w") as f:
+                f.write(text)
+
+        ser, par = self.pair("sp-sw", edit, end)
+        with open(os.path.join(par, "dem", "summary.json")) as f:
+            summary = json.load(f)
+        migrated = summary.get("migrations_this_segment", 0)
+        with open(os.path.join(ser, "dem", "energy.csv")) as f:
+            contacts = [int(r["pair_contacts"]) for r in csv.DictReader(f)]
+        print(f"moving particles: {migrated} migrations, up to {max(contacts)} pair contacts")
+        self.assertGreater(max(contacts), 100)
+        self.assertGreater(migrated, 100)
+        self.compare("sp-sw (moving particles)", ser, par, 1e-9, intervals, end)
+
+    def test_shipped_solver_settings(self):
+        ser, par = self.pair("nsp-nsw")
+        self.compare("nsp-nsw (shipped solver settings)", ser, par, 1e-5)
 
 
 class VoidFraction(unittest.TestCase):

@@ -108,6 +108,17 @@ timePrecision   8;
 runTimeModifiable false;
 adjustTimeStep  no;
 """)
+    # for a parallel run (decomposePar, then slagdemFoam -parallel): the slice cut into slabs across y,
+    # i.e. half-discs for 2 processes, as the DEM's azimuthal sectors; any decomposition works (the
+    # coupling looks particles up across processors), this one keeps most of them local
+    foam_file(os.path.join(out, "system", "decomposeParDict"), "dictionary", "decomposeParDict", f"""\
+numberOfSubdomains {a.processors};
+method          simple;
+coeffs
+{{
+    n           (1 {a.processors} 1);
+}}
+""")
     turb_div = "Gauss limitedLinear 1" if a.turbulence != "laminar" else "Gauss linear"
     foam_file(os.path.join(out, "system", "fvSchemes"), "dictionary", "fvSchemes", f"""\
 ddtSchemes      {{ default {a.ddt}; }}
@@ -237,6 +248,7 @@ def parser():
     ap.add_argument("--end-time", type=float, default=0.01)
     ap.add_argument("--write-interval", type=float, default=None)
     ap.add_argument("--write-precision", type=int, default=12)
+    ap.add_argument("--processors", type=int, default=2, help="numberOfSubdomains of system/decomposeParDict")
     ap.add_argument("--ddt", default="Euler")
     ap.add_argument("--div-u", default="Gauss linear")
     ap.add_argument("--outer", type=int, default=1, help="PIMPLE outer correctors")

@@ -36,7 +36,17 @@ VARIANTS = {
 
 ALLRUN = """#!/bin/sh
 # Runs this coupled case: the mesh, then slagdemFoam (gas + DEM). The DEM run folder is dem/.
+#   ./Allrun            one process
+#   ./Allrun -np N      N processes: decomposePar (system/decomposeParDict, numberOfSubdomains set
+#                       to N), mpirun -np N slagdemFoam -parallel, reconstructPar
+# $MPIRUN replaces "mpirun" (e.g. "mpirun --oversubscribe", or "srun" under SLURM).
 cd "$(dirname "$0")" || exit 1
+NP=1
+if [ "$1" = "-np" ]; then NP=$2; shift 2; fi
+case "$NP" in
+    ''|*[!0-9]*|0) echo "Allrun: -np needs a number of processes >= 1, got '$NP'" >&2; exit 2 ;;
+esac
+[ $# -eq 0 ] || { echo "Allrun: unknown arguments: $* (usage: ./Allrun [-np N])" >&2; exit 2; }
 : "${WM_PROJECT_DIR:=/usr/share/openfoam}"
 : "${FOAM_ETC:=$WM_PROJECT_DIR/etc}"
 export WM_PROJECT_DIR FOAM_ETC
@@ -44,7 +54,21 @@ export WM_PROJECT_DIR FOAM_ETC
 SOLVER=${SLAGDEM_FOAM:-../../../../build/solver/slagdemFoam}
 [ -x "$SOLVER" ] || SOLVER=slagdemFoam
 blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed: see log.blockMesh"; exit 1; }
-"$SOLVER" > log.slagdemFoam 2>&1 || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
+if [ "$NP" -eq 1 ]; then
+    "$SOLVER" > log.slagdemFoam 2>&1 || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
+else
+    DICT=system/decomposeParDict
+    if [ "$NP" -ne 2 ]; then  # the committed dictionary is for 2
+        DICT=system/decomposeParDict.np$NP
+        sed -e "s/^numberOfSubdomains .*/numberOfSubdomains $NP;/" \\
+            -e "s/^\\( *n  *\\)(1 [0-9]* 1);/\\1(1 $NP 1);/" system/decomposeParDict > "$DICT"
+    fi
+    decomposePar -force -decomposeParDict "$DICT" > log.decomposePar 2>&1 \\
+        || { echo "decomposePar failed: see log.decomposePar"; exit 1; }
+    ${MPIRUN:-mpirun} -np "$NP" "$SOLVER" -parallel -decomposeParDict "$DICT" > log.slagdemFoam 2>&1 \\
+        || { echo "slagdemFoam -parallel failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
+    reconstructPar > log.reconstructPar 2>&1 || { echo "reconstructPar failed: see log.reconstructPar"; exit 1; }
+fi
 tail -3 log.slagdemFoam
 """
 
@@ -52,7 +76,7 @@ ALLCLEAN = """#!/bin/sh
 # Removes everything Allrun wrote (the mesh, the time folders, the DEM run folder, the logs).
 cd "$(dirname "$0")" || exit 1
 for d in [0-9]*; do [ "$d" = 0 ] || rm -rf "$d"; done
-rm -rf constant/polyMesh dem log.* processor*
+rm -rf constant/polyMesh dem log.* processor* system/decomposeParDict.np*
 """
 
 

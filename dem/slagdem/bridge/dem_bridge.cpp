@@ -11,6 +11,8 @@
 
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
+#include "slagdem/parallel/collective.hpp"
+#include "slagdem/parallel/domain.hpp"
 #include "slagdem/run.hpp"
 #include "slagdem/runner.hpp"
 #include "slagdem/system.hpp"
@@ -22,8 +24,11 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed dou
 struct DemRun::Impl {
   Case c;
   Derived d;
+  std::unique_ptr<parallel::Domain> domain;  // on several processes
   std::unique_ptr<System> s;
-  // fixed order: slot k holds the particle with id ids[k]; storage index i is in slot slot_of[i]
+  // slot k holds the particle with id ids[k]; storage index i (owned) is in slot slot_of[i].
+  // One process: the storage order after the set-up, for the whole run. Several: this process's
+  // particles in id order, renewed when a neighbour build may have moved particles between processes.
   std::vector<std::int64_t> ids;
   std::unordered_map<std::int64_t, std::uint32_t> slot_by_id;
   std::vector<std::uint32_t> slot_of;
@@ -40,14 +45,44 @@ struct DemRun::Impl {
   std::int64_t start_step = 0;
   bool finished = false;
 
-  // storage -> slot map after a re-sort, then the current positions and velocities
+  std::size_t owned() const { return domain ? s->owned_count() : s->particles().size(); }
+
+  // the slots of this process's particles (in id order), their radii and masses
+  void reslot() {
+    const Particles& p = s->particles();
+    const std::size_t n = owned();
+    ids.assign(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(n));
+    std::sort(ids.begin(), ids.end());
+    slot_by_id.clear();
+    for (std::size_t k = 0; k < n; ++k) slot_by_id.emplace(ids[k], static_cast<std::uint32_t>(k));
+    slot_of.resize(n);
+    radius.resize(n);
+    mass.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t k = slot_by_id.at(p.id[i]);
+      slot_of[i] = k;
+      radius[k] = p.radius[i];
+      mass[k] = p.mass[i];
+    }
+    x.assign(n, Vec3::Zero());
+    v.assign(n, Vec3::Zero());
+    force.assign(n, Vec3::Zero());
+  }
+
+  // storage -> slot map after a re-sort (or, on several processes, a build), then the current
+  // positions and velocities
   void sync() {
     const Particles& p = s->particles();
+    if (domain && s->neighbor_list().builds != builds_seen) {
+      builds_seen = s->neighbor_list().builds;
+      sorts_seen = s->sorts;
+      reslot();
+    }
     if (s->sorts != sorts_seen) {
       sorts_seen = s->sorts;
-      for (std::size_t i = 0; i < p.size(); ++i) slot_of[i] = slot_by_id.at(p.id[i]);
+      for (std::size_t i = 0; i < owned(); ++i) slot_of[i] = slot_by_id.at(p.id[i]);
     }
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < owned(); ++i) {
       const std::uint32_t k = slot_of[i];
       x[k] = p.x[i];
       v[k] = p.v[i];
@@ -89,14 +124,25 @@ struct DemRun::Impl {
 DemRun::DemRun() : impl_(std::make_unique<Impl>()) {}
 DemRun::~DemRun() = default;
 
+bool DemRun::join_host_mpi() { return parallel::join_running_mpi(); }
+int DemRun::process_count() { return parallel::Comm::world().size(); }
+
 std::unique_ptr<DemRun> DemRun::open(const std::string& case_path, const std::vector<std::string>& overrides) {
   std::unique_ptr<DemRun> r(new DemRun());
   Impl& m = *r->impl_;
+  const parallel::Comm& comm = parallel::Comm::world();
   try {
-    m.c = io::read_case(case_path, overrides);
-    Particles p = initial_particles(m.c);
+    // every process reads the case; the first creates the particles and holds them until the
+    // first neighbour build sends each to its process (as `slagdem run` on several processes)
+    parallel::collective(comm, [&] { m.c = io::read_case(case_path, overrides); });
+    Particles p;
+    parallel::collective(comm, [&] { p = initial_particles(m.c); }, true);
     m.d = derive(m.c);
     m.s = std::make_unique<System>(m.c);
+    if (comm.parallel()) {
+      m.domain = std::make_unique<parallel::Domain>(comm);
+      m.s->attach(m.domain.get());
+    }
     m.s->set_particles(std::move(p));
     m.s->setup();
   } catch (const io::InputError& e) {
@@ -106,20 +152,25 @@ std::unique_ptr<DemRun> DemRun::open(const std::string& case_path, const std::ve
   } catch (const std::exception& e) {  // InsertionError and the like: the case cannot be started
     throw InputError(e.what());
   }
-  const Particles& p = m.s->particles();
-  const std::size_t n = p.size();
-  m.ids = p.id;
-  m.slot_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    m.slot_by_id.emplace(p.id[i], static_cast<std::uint32_t>(i));
-    m.slot_of[i] = static_cast<std::uint32_t>(i);
+  if (m.domain) {
+    m.builds_seen = m.s->neighbor_list().builds;
+    m.reslot();
+  } else {
+    const Particles& p = m.s->particles();
+    const std::size_t n = p.size();
+    m.ids = p.id;
+    m.slot_of.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      m.slot_by_id.emplace(p.id[i], static_cast<std::uint32_t>(i));
+      m.slot_of[i] = static_cast<std::uint32_t>(i);
+    }
+    m.x.assign(n, Vec3::Zero());
+    m.v.assign(n, Vec3::Zero());
+    m.force.assign(n, Vec3::Zero());
+    m.radius = p.radius;
+    m.mass = p.mass;
   }
   m.sorts_seen = m.s->sorts;
-  m.x.assign(n, Vec3::Zero());
-  m.v.assign(n, Vec3::Zero());
-  m.force.assign(n, Vec3::Zero());
-  m.radius = p.radius;
-  m.mass = p.mass;
   m.sync();
   return r;
 }
@@ -136,9 +187,12 @@ bool DemRun::has_body_force() const { return impl_->c.body_force.type == BodyFor
 void DemRun::create_run_folder(const std::string& dir, bool force) {
   Impl& m = *impl_;
   if (m.runner) throw std::logic_error("DemRun: the run folder exists already");
+  const parallel::Comm& comm = parallel::Comm::world();
   try {
-    check_run_folder(dir, force);
-    slagdem::create_run_folder(m.c, dir);
+    parallel::collective(comm, [&] {
+      check_run_folder(dir, force);
+      slagdem::create_run_folder(m.c, dir);
+    }, true);
   } catch (const io::InputError& e) {
     throw InputError(e.what());
   }
@@ -146,7 +200,11 @@ void DemRun::create_run_folder(const std::string& dir, bool force) {
   RunOptions opts;
   opts.quiet = true;
   m.runner = std::make_unique<Runner>(*m.s, m.c, fs::path(dir), opts, m.d.total_steps);
-  m.runner->open_energy(true);
+  try {
+    m.runner->at_root([&] { m.runner->open_energy(true); });
+  } catch (const io::OutputError& e) {
+    throw InputError(e.what());
+  }
   m.sch = io::OutputSchedule{};
   m.s->kinetic_peak = {0.0, 0.0};
   m.t0 = std::chrono::steady_clock::now();
@@ -161,6 +219,7 @@ void DemRun::create_run_folder(const std::string& dir, bool force) {
 bool DemRun::has_run_folder() const { return static_cast<bool>(impl_->runner); }
 
 std::size_t DemRun::size() const { return impl_->ids.size(); }
+std::int64_t DemRun::total_size() const { return parallel::Comm::world().sum(static_cast<std::int64_t>(impl_->ids.size())); }
 Span<double> DemRun::x() const { return {impl_->x.data()->data(), 3 * impl_->x.size()}; }
 Span<double> DemRun::v() const { return {impl_->v.data()->data(), 3 * impl_->v.size()}; }
 Span<double> DemRun::radius() const { return {impl_->radius.data(), impl_->radius.size()}; }
@@ -175,7 +234,7 @@ void DemRun::step(const ForceFunction& force, std::int64_t steps) {
     Particles& p = m.s->particles();
     const double h = m.c.time.dt * static_cast<double>(steps);
     Vec3 imp = Vec3::Zero();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < m.slot_of.size(); ++i) {
       const Vec3 dv = m.force[m.slot_of[i]] * (h * p.inv_mass[i]);
       p.v[i] += dv;
       imp += p.mass[i] * dv;
@@ -191,7 +250,7 @@ void DemRun::add_velocity(const double* dv) {
   Impl& m = *impl_;
   Particles& p = m.s->particles();
   Vec3 imp = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < m.slot_of.size(); ++i) {
     const double* d = dv + 3 * static_cast<std::size_t>(m.slot_of[i]);
     const Vec3 k(d[0], d[1], d[2]);
     p.v[i] += k;
@@ -202,7 +261,9 @@ void DemRun::add_velocity(const double* dv) {
 }
 
 std::array<double, 3> DemRun::external_impulse() const {
-  return {impl_->impulse.x(), impl_->impulse.y(), impl_->impulse.z()};
+  std::vector<double> q{impl_->impulse.x(), impl_->impulse.y(), impl_->impulse.z()};
+  parallel::Comm::world().sum(q);
+  return {q[0], q[1], q[2]};
 }
 void DemRun::reset_external_impulse() { impl_->impulse = Vec3::Zero(); }
 
@@ -213,7 +274,9 @@ std::array<double, 3> DemRun::momentum() const {
   const Vec3 q = impl_->s->momentum();
   return {q.x(), q.y(), q.z()};
 }
-std::int64_t DemRun::wall_impacts() const { return static_cast<std::int64_t>(impl_->s->impacts.size()); }
+std::int64_t DemRun::wall_impacts() const {
+  return parallel::Comm::world().sum(static_cast<std::int64_t>(impl_->s->impacts.size()));
+}
 
 void DemRun::checkpoint() {
   Impl& m = *impl_;

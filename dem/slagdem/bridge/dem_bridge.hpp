@@ -10,6 +10,12 @@
 //
 // Particles are seen in a fixed order (the DEM's storage order after its set-up; later re-sorting
 // by the DEM is hidden): x(), v() are 3 doubles per particle and are current after every step.
+//
+// Several processes: a host that started MPI (slagdemFoam -parallel) calls join_host_mpi() before
+// open(); the DEM is then decomposed among the host's processes (azimuthal sectors, as `mpirun
+// slagdem run`). Each process sees its own particles, in id order; the set changes only at the
+// DEM's neighbour builds, i.e. inside step()/advance(), never between a step and add_velocity().
+// Every call below is then collective (all processes, same order) except the particle views.
 // The external force acts as a velocity kick v += F h / m applied just before the DEM's own steps
 // (contacts and velocity Verlet) of total length h, i.e. it acts for them (an operator split, first
 // order in h).
@@ -49,6 +55,10 @@ class DemRun {
  public:
   // Reads and validates the case (overrides as `slagdem run --set`), creates the particles and
   // sets the DEM up. Nothing is written. Throws InputError with the case reader's message.
+  // Runs the DEM on the processes of the host's running MPI; false without MPI or with one process.
+  static bool join_host_mpi();
+  static int process_count();  // of the DEM (1 unless join_host_mpi found several)
+
   static std::unique_ptr<DemRun> open(const std::string& case_path,
                                       const std::vector<std::string>& overrides = {});
   ~DemRun();
@@ -71,8 +81,9 @@ class DemRun {
   void create_run_folder(const std::string& dir, bool force);
   bool has_run_folder() const;
 
-  // --- particles, fixed order
+  // --- particles (this process's), fixed order
   std::size_t size() const;
+  std::int64_t total_size() const;  // of all processes
   Span<double> x() const;       // 3 n [m]
   Span<double> v() const;       // 3 n [m/s]
   Span<double> radius() const;  // n [m]
@@ -91,7 +102,7 @@ class DemRun {
   // Adds dv (3 n doubles) to the velocities (a kick between steps).
   void add_velocity(const double* dv);
   // The momentum the particles received from step()'s forces and add_velocity() since the last
-  // reset [kg m/s] (sum of m dv of the kicks as applied).
+  // reset [kg m/s] (sum of m dv of the kicks as applied; of all processes).
   std::array<double, 3> external_impulse() const;
   void reset_external_impulse();
 
@@ -99,7 +110,7 @@ class DemRun {
   double time() const;                     // s
   double kinetic_energy() const;           // J (translational + rotational)
   std::array<double, 3> momentum() const;  // kg m/s
-  std::int64_t wall_impacts() const;       // particles that have touched a wall so far
+  std::int64_t wall_impacts() const;       // particles that have touched a wall so far (all processes)
 
   // --- outputs (no-ops without a run folder)
   void checkpoint();  // a checkpoint now, with the outputs that must agree with it

@@ -26,15 +26,32 @@ const Comm& Comm::world() { return g_world; }
 
 #ifdef SLAGDEM_HAVE_MPI
 
+namespace {
+MPI_Comm g_mpi = MPI_COMM_WORLD;  // the DEM's communicator (a duplicate when it joins a host's MPI)
+bool g_joined = false;
+}  // namespace
+
 bool built_with_mpi() { return true; }
 
 bool init(int& argc, char**& argv) {
-  if (g_started || !launched_by_mpi()) return false;
+  if (g_started || g_joined || !launched_by_mpi()) return false;
   MPI_Init(&argc, &argv);
   g_started = true;
-  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size_);
+  MPI_Comm_rank(g_mpi, &g_world.rank_);
+  MPI_Comm_size(g_mpi, &g_world.size_);
   return true;
+}
+
+bool join_running_mpi() {
+  if (g_started || g_joined) return g_world.size_ > 1;
+  int running = 0;
+  MPI_Initialized(&running);
+  if (!running) return false;
+  MPI_Comm_dup(MPI_COMM_WORLD, &g_mpi);
+  g_joined = true;
+  MPI_Comm_rank(g_mpi, &g_world.rank_);
+  MPI_Comm_size(g_mpi, &g_world.size_);
+  return g_world.size_ > 1;
 }
 
 void finalize() {
@@ -52,33 +69,33 @@ int as_count(std::size_t n) {
 }  // namespace
 
 void Comm::barrier() const {
-  if (parallel()) MPI_Barrier(MPI_COMM_WORLD);
+  if (parallel()) MPI_Barrier(g_mpi);
 }
 
 double Comm::max(double v) const {
   if (!parallel()) return v;
   double out;
-  MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, g_mpi);
   return out;
 }
 
 std::int64_t Comm::max(std::int64_t v) const {
   if (!parallel()) return v;
   std::int64_t out;
-  MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_MAX, g_mpi);
   return out;
 }
 
 std::int64_t Comm::sum(std::int64_t v) const {
   if (!parallel()) return v;
   std::int64_t out;
-  MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, g_mpi);
   return out;
 }
 
 void Comm::sum(std::vector<std::int64_t>& v) const {
   if (!parallel() || v.empty()) return;
-  MPI_Allreduce(MPI_IN_PLACE, v.data(), as_count(v.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  MPI_Allreduce(MPI_IN_PLACE, v.data(), as_count(v.size()), MPI_INT64_T, MPI_SUM, g_mpi);
 }
 
 void Comm::sum(std::vector<double>& v) const {
@@ -86,7 +103,7 @@ void Comm::sum(std::vector<double>& v) const {
   // gathered and added in process order, so that every process (and every run) adds the same way
   const int n = as_count(v.size());
   std::vector<double> all(static_cast<std::size_t>(n) * static_cast<std::size_t>(size_));
-  MPI_Allgather(v.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, MPI_COMM_WORLD);
+  MPI_Allgather(v.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, g_mpi);
   for (int k = 0; k < n; ++k) {
     double s = 0.0;
     for (int r = 0; r < size_; ++r) s += all[static_cast<std::size_t>(r) * static_cast<std::size_t>(n) + static_cast<std::size_t>(k)];
@@ -100,18 +117,18 @@ std::vector<double> Comm::all_gather(const double* v, int n) const {
     std::memcpy(all.data(), v, sizeof(double) * static_cast<std::size_t>(n));
     return all;
   }
-  MPI_Allgather(v, n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, MPI_COMM_WORLD);
+  MPI_Allgather(v, n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, g_mpi);
   return all;
 }
 
 void Comm::broadcast(std::string& bytes, int from) const {
   if (!parallel()) return;
   std::uint64_t n = bytes.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, from, MPI_COMM_WORLD);
+  MPI_Bcast(&n, 1, MPI_UINT64_T, from, g_mpi);
   bytes.resize(n);
   for (std::uint64_t done = 0; done < n;) {  // in pieces below 2 GB
     const std::uint64_t piece = std::min<std::uint64_t>(n - done, 1u << 30);
-    MPI_Bcast(bytes.data() + done, static_cast<int>(piece), MPI_BYTE, from, MPI_COMM_WORLD);
+    MPI_Bcast(bytes.data() + done, static_cast<int>(piece), MPI_BYTE, from, g_mpi);
     done += piece;
   }
 }
@@ -124,7 +141,7 @@ std::vector<std::string> Comm::gather(const std::string& bytes, int to) const {
   }
   const int n = as_count(bytes.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displ(static_cast<std::size_t>(size_));
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, to, MPI_COMM_WORLD);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, to, g_mpi);
   std::string all;
   if (rank_ == to) {
     std::size_t total = 0;
@@ -134,7 +151,7 @@ std::vector<std::string> Comm::gather(const std::string& bytes, int to) const {
     }
     all.resize(total);
   }
-  MPI_Gatherv(bytes.data(), n, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE, to, MPI_COMM_WORLD);
+  MPI_Gatherv(bytes.data(), n, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE, to, g_mpi);
   if (rank_ == to)
     for (int r = 0; r < size_; ++r)
       out.push_back(all.substr(static_cast<std::size_t>(displ[static_cast<std::size_t>(r)]),
@@ -152,7 +169,7 @@ std::vector<std::string> Comm::all_to_all(const std::vector<std::string>& send) 
     scount[r] = as_count(send[r].size());
     sbuf += send[r];
   }
-  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, g_mpi);
   std::size_t total = 0;
   for (std::size_t r = 0; r < p; ++r) {
     rdispl[r] = as_count(total);
@@ -160,7 +177,7 @@ std::vector<std::string> Comm::all_to_all(const std::vector<std::string>& send) 
   }
   std::string rbuf(total, '\0');
   MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPI_BYTE, rbuf.data(), rcount.data(), rdispl.data(),
-                MPI_BYTE, MPI_COMM_WORLD);
+                MPI_BYTE, g_mpi);
   std::vector<std::string> out(p);
   for (std::size_t r = 0; r < p; ++r) out[r] = rbuf.substr(static_cast<std::size_t>(rdispl[r]), static_cast<std::size_t>(rcount[r]));
   return out;
@@ -180,12 +197,12 @@ void Comm::start_exchange(const std::vector<int>& peers, const std::vector<std::
   for (std::size_t k = 0; k < recv_peers.size(); ++k) {
     if (recv[k].empty()) continue;
     g_pending.emplace_back();
-    MPI_Irecv(recv[k].data(), as_count(recv[k].size()), MPI_DOUBLE, recv_peers[k], 7, MPI_COMM_WORLD, &g_pending.back());
+    MPI_Irecv(recv[k].data(), as_count(recv[k].size()), MPI_DOUBLE, recv_peers[k], 7, g_mpi, &g_pending.back());
   }
   for (std::size_t k = 0; k < peers.size(); ++k) {
     if (send[k].empty()) continue;
     g_pending.emplace_back();
-    MPI_Isend(const_cast<double*>(send[k].data()), as_count(send[k].size()), MPI_DOUBLE, peers[k], 7, MPI_COMM_WORLD,
+    MPI_Isend(const_cast<double*>(send[k].data()), as_count(send[k].size()), MPI_DOUBLE, peers[k], 7, g_mpi,
               &g_pending.back());
   }
 }
@@ -203,7 +220,7 @@ void Comm::exchange(const std::vector<int>& peers, const std::vector<std::vector
 }
 
 void Comm::abort(int status) const {
-  if (g_started) MPI_Abort(MPI_COMM_WORLD, status);
+  if (g_started || g_joined) MPI_Abort(g_mpi, status);
   std::exit(status);
 }
 
@@ -211,6 +228,7 @@ void Comm::abort(int status) const {
 
 bool built_with_mpi() { return false; }
 bool init(int&, char**&) { (void)launched_by_mpi; return false; }
+bool join_running_mpi() { return false; }
 void finalize() {}
 void Comm::barrier() const {}
 double Comm::max(double v) const { return v; }

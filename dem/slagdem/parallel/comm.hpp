@@ -56,6 +56,7 @@ class Comm {
   int rank_ = 0;
   int size_ = 1;
   friend bool init(int& argc, char**& argv);
+  friend bool join_running_mpi();
 };
 
 // Whether this slagdem was built with MPI.
@@ -64,6 +65,11 @@ bool built_with_mpi();
 // PMIX_RANK, PMI_RANK or PMI_SIZE in the environment) or SLAGDEM_MPI=1, never with SLAGDEM_MPI=0.
 // Returns whether MPI was started. Call once, first thing in main.
 bool init(int& argc, char**& argv);
+// For a host program that started MPI itself (slagdemFoam -parallel: OpenFOAM's Pstream): the
+// DEM runs on the host's processes, on a duplicate of MPI_COMM_WORLD (its messages never meet the
+// host's). Returns whether there is more than one process; false if MPI is not running. The host
+// ends MPI (finalize() does nothing then).
+bool join_running_mpi();
 // Ends MPI if init() started it (at the end of main; harmless otherwise).
 void finalize();
 

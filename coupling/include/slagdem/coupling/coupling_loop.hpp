@@ -23,6 +23,13 @@
 // exchange (the gas balances them through its pressure term).
 // One-way: the gas advances with alpha = 1, K = 0 (no particle feedback) and there is no kick.
 //
+// Several processes (CellMesh::processes()): each runs the loop with its own particles (the DEM's
+// decomposition) and its view of the mesh, whose cell arrays are those of the whole mesh: the gas's
+// velocity() and the exchange fields are global arrays, identical on every process. The per-cell
+// sums of the particles are added over the processes; B_p and I_p are kept by particle id, so that a
+// particle that changes process in the middle of an interval keeps its cell c_p and gets its whole
+// kick. The report is the same on every process. Every call is then collective.
+//
 // The DEM side's contract (DemStepper::step): call FluidForce::evaluate once at the start of each
 // step with the particles' state at that time and add force * dt / m to their velocities (an
 // operator-split kick of the full step), then do the DEM's own step (contacts, Verlet, ...).
@@ -136,6 +143,14 @@ class CouplingLoop {
   VoidFraction vf_;             // alpha^n and the particles' cells of this interval
   ExchangeFields ex_;
   std::vector<Vec3> u_old_;     // u^n (copy: the gas overwrites its field)
+  // Per-particle values, by key: the particle's index (one process) or its id (several processes:
+  // then for all particles, zero for those not here, so that a particle may change process)
+  bool by_id_ = false;
+  std::size_t n_keys_ = 0;
+  std::size_t key(const ParticleArrays& p, std::size_t i) const {
+    return by_id_ ? static_cast<std::size_t>(p.id[i]) : i;
+  }
+  std::vector<CellId> cell_of_key_;  // c_p of this interval (all particles' on several processes)
   std::vector<double> b_;       // B_p = sum_k beta_eff dt [kg]
   std::vector<Vec3> impulse_;   // sum_k F_d dt per particle
   std::vector<Vec3> dv_;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "slagdem/coupling/types.hpp"
 
@@ -28,6 +29,17 @@ class CellMesh {
   // Stencil of a smooth interpolation of cell-centred values at x (x inside `cell`). Default: the
   // cell itself with weight 1 (cell-value interpolation).
   virtual Stencil interpolation_stencil(const Vec3& x, CellId cell) const;
+
+  // A mesh divided among several processes: cell ids, n_cells(), volumes and centres are those of
+  // the whole mesh, but find_cell finds only the cells of this process's part (kNoCell elsewhere);
+  // find_remote then looks the points this process did not find up in the other processes' parts:
+  // cell[k] for x[k], kNoCell if no process holds it. Collective (every process calls it, also with
+  // no points). One process (the default): no other part, every cell[k] is kNoCell.
+  virtual void find_remote(const std::vector<Vec3>& x, std::vector<CellId>& cell) const {
+    cell.assign(x.size(), kNoCell);
+  }
+  // The processes among which the mesh is divided (default: one).
+  virtual const Processes& processes() const { return one_process(); }
 };
 
 // Axis-aligned box [lo, hi] divided into n[0] x n[1] x n[2] equal cells, each direction periodic or

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -24,7 +25,27 @@ struct ParticleArrays {
   const Vec3* v = nullptr;        // velocity [m/s]
   const double* radius = nullptr; // [m]
   const double* mass = nullptr;   // [kg]
+  // The particles' ids (needed on several processes, where a particle may change process inside a
+  // coupling interval): 0 <= id < the number of particles of all processes.
+  const std::int64_t* id = nullptr;
 };
+
+// The processes of a coupled run on several processes: each holds a part of the gas mesh and a part
+// of the particles (not necessarily the same region). The coupling's per-cell arrays are then over
+// the cells of the whole mesh (identical on every process), and these collectives combine what each
+// process contributed. Every process must call them in the same order. The default: one process.
+class Processes {
+ public:
+  virtual ~Processes() = default;
+  virtual bool parallel() const { return false; }
+  // Element-wise sum over the processes, in place; the same result on every process.
+  virtual void sum(double* values, std::size_t n) const { (void)values, (void)n; }
+  // Element-wise maximum over the processes, in place.
+  virtual void max(std::int64_t* values, std::size_t n) const { (void)values, (void)n; }
+};
+
+// The one-process instance.
+const Processes& one_process();
 
 inline double sphere_volume(double radius) { return 4.0 / 3.0 * kPi * radius * radius * radius; }
 

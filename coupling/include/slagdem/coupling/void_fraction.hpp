@@ -14,6 +14,10 @@
 // sum_c (1 - alpha_c) V_c = sum_p V_p up to round-off. A particle whose centre is outside the mesh is
 // an error (std::runtime_error naming it). alpha is not clipped: a cell that is over-full has
 // alpha <= 0 and is reported in min_alpha (the coupling loop refuses to go on with it).
+// On a mesh divided among processes (CellMesh::processes()): each process passes its particles,
+// the points are looked up across the parts, and alpha, solid_volume, min_alpha and
+// reassigned_points are those of all particles (the same on every process); particle_cell is of this
+// process's particles. Collective.
 #pragma once
 
 #include <cstddef>
