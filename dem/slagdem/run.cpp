@@ -241,24 +241,25 @@ int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) 
   return run_and_finish(r, sch, dir);
 }
 
-int restart_run(const std::string& dir_s, const RunOptions& opts) {
-  const parallel::Comm& comm = parallel::Comm::world();
+Case read_run_folder_case(const std::string& dir_s) {
   const fs::path dir(dir_s);
   Case c;
-  parallel::collective(comm, [&] {
+  parallel::collective(parallel::Comm::world(), [&] {
     if (!fs::is_regular_file(dir / "case.resolved.yaml"))
       throw InputError(fmt::format("{}: not a slagdem run folder (no case.resolved.yaml)", dir_s));
     c = io::read_case((dir / "case.resolved.yaml").string());
   });
+  return c;
+}
+
+fs::path load_checkpoint(const std::string& dir_s, System& s, parallel::Domain& domain, io::OutputSchedule& sch,
+                         const std::function<void(const System&)>& check) {
+  const parallel::Comm& comm = parallel::Comm::world();
+  const fs::path dir(dir_s);
   // the root reads the checkpoint (written by any number of processes) into a one-process system
-  System s(c);
-  parallel::Domain domain(comm);
   std::unique_ptr<System> image;
-  System& target = comm.parallel() ? *(image = std::make_unique<System>(c)) : s;
+  System& target = comm.parallel() ? *(image = std::make_unique<System>(s.config())) : s;
   std::optional<fs::path> ck;
-  io::OutputSchedule sch;
-  std::int64_t end = 0;
-  const Derived d = derive(c);
   parallel::collective(comm, [&] {
     std::vector<std::string> warnings;
     ck = io::find_checkpoint(dir, warnings, true);
@@ -268,27 +269,19 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
                                    "checkpoint); start it again with slagdem run CASE --out {} --force",
                                    dir_s, dir_s, dir_s));
     sch = io::read_checkpoint(*ck, target);
-    end = d.total_steps;
-    if (opts.steps) end = target.step_count + *opts.steps;
-    if (opts.end_tstar) {
-      if (d.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
-      end = std::llround(*opts.end_tstar * d.t_star / c.time.dt);
-    }
-    if (end < target.step_count)
-      throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s,
-                                   target.step_count, end));
+    if (check) check(target);
   }, true);
   if (comm.parallel()) {
     // every process takes its particles (by their x_build) and their pair histories from the root
     struct Scalars {
       io::OutputSchedule sch;
-      std::int64_t end, step, sorts, builds;
+      std::int64_t step, sorts, builds;
       double time, dt;
-    } v{sch, end, 0, 0, 0, 0.0, 0.0};
+    } v{sch, 0, 0, 0, 0.0, 0.0};
     NeighborList::Saved saved;
     s.attach(&domain);
     if (comm.root()) {
-      v = {sch, end, image->step_count, image->sorts, image->neighbor_list().builds, image->time, image->dt};
+      v = {sch, image->step_count, image->sorts, image->neighbor_list().builds, image->time, image->dt};
       saved = image->neighbor_list().save_history(image->particles());
       s.set_particles(image->particles());
       s.counts() = image->counts();  // the totals, kept by the root
@@ -299,7 +292,6 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
     }
     parallel::broadcast_value(comm, v);
     sch = v.sch;
-    end = v.end;
     s.step_count = v.step;
     s.time = v.time;
     s.dt = v.dt;
@@ -307,6 +299,32 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
     s.distribute_from_build_positions(std::move(saved));
     s.neighbor_list().builds = v.builds;  // after the build, which counts itself
   }
+  std::string name = ck->string();
+  parallel::Comm::world().broadcast(name);
+  return fs::path(name);
+}
+
+int restart_run(const std::string& dir_s, const RunOptions& opts) {
+  const parallel::Comm& comm = parallel::Comm::world();
+  const fs::path dir(dir_s);
+  const Case c = read_run_folder_case(dir_s);
+  System s(c);
+  parallel::Domain domain(comm);
+  io::OutputSchedule sch;
+  std::int64_t end = 0;
+  const Derived d = derive(c);
+  const fs::path ck = load_checkpoint(dir_s, s, domain, sch, [&](const System& target) {
+    end = d.total_steps;
+    if (opts.steps) end = target.step_count + *opts.steps;
+    if (opts.end_tstar) {
+      if (d.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
+      end = std::llround(*opts.end_tstar * d.t_star / c.time.dt);
+    }
+    if (end < target.step_count)
+      throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s,
+                                   target.step_count, end));
+  });
+  parallel::broadcast_value(comm, end);
 
   Runner r(s, c, dir, opts, end);
   try {
@@ -319,7 +337,7 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
     return report_output_error(e, dir);
   }
   if (!opts.quiet && comm.root())
-    std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}{}\n", dir_s, ck->filename().string(),
+    std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}{}\n", dir_s, ck.filename().string(),
                              s.step_count, end, comm.parallel() ? fmt::format(" on {} processes", comm.size()) : std::string());
   return run_and_finish(r, sch, dir);
 }

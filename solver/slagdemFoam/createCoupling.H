@@ -25,15 +25,38 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
                 << nl << exit(FatalError);
         }
     }
-    try
+    // a run that starts at a later time continues the DEM run folder from its checkpoint of that
+    // time (the gas's write times); a run from time 0 starts the DEM case afresh
+    const fileName outDir(coupling.demOutputPath(runTime));
+    const bool resuming = runTime.startTime().value() != 0;
+    if (resuming)
     {
-        dem = ::slagdem::bridge::DemRun::open(demPath);
+        try
+        {
+            dem = ::slagdem::bridge::DemRun::resume(outDir);
+        }
+        catch (const std::exception& e)
+        {
+            FatalIOErrorInFunction(cdict)
+                << "entry 'demOutput': the gas starts at time " << runTime.timeName()
+                << " (a continued run), but the DEM run folder " << outDir
+                << " cannot be continued:" << nl << "    " << e.what() << nl
+                << "    to start afresh, remove the time folders after 0 and the DEM run folder"
+                << " (./Allclean)" << nl << exit(FatalIOError);
+        }
     }
-    catch (const std::exception& e)
+    else
     {
-        FatalIOErrorInFunction(cdict)
-            << "entry 'demCase': the DEM case " << demPath << " is not valid:" << nl
-            << "    " << e.what() << nl << exit(FatalIOError);
+        try
+        {
+            dem = ::slagdem::bridge::DemRun::open(demPath);
+        }
+        catch (const std::exception& e)
+        {
+            FatalIOErrorInFunction(cdict)
+                << "entry 'demCase': the DEM case " << demPath << " is not valid:" << nl
+                << "    " << e.what() << nl << exit(FatalIOError);
+        }
     }
     if (dem->has_body_force())
     {
@@ -79,25 +102,36 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
             << (couplingMesh->periodicZ() ? "periodic (cyclic zMin/zMax)" : "not periodic")
             << nl << exit(FatalIOError);
     }
-    if (runTime.startTime().value() != 0)
+    if (resuming)
     {
-        FatalErrorInFunction
-            << "a coupled run starts at time 0 (the DEM starts from its case); this one starts at "
-            << runTime.timeName() << ": remove the later time folders or start from 0"
-            << nl << exit(FatalError);
+        const scalar gasSteps0 = runTime.startTime().value()/runTime.deltaTValue();
+        const double expected = std::round(gasSteps0)*coupling.couplingInterval();
+        if (mag(gasSteps0 - std::round(gasSteps0)) > 1e-6 || double(dem->step_count()) != expected)
+        {
+            FatalIOErrorInFunction(cdict)
+                << "entry 'demOutput': the gas starts at time " << runTime.timeName()
+                << " (gas step " << gasSteps0 << ", DEM step " << expected << "), but the newest"
+                << " checkpoint of the DEM run folder " << outDir << " is at DEM step "
+                << label(dem->step_count()) << " (t = " << dem->time() << " s): start the gas"
+                << " from the time folder of that step (remove the later ones), or start afresh"
+                << " (./Allclean)" << nl << exit(FatalIOError);
+        }
+        Info<< "Continuing the DEM run folder " << outDir << " from its checkpoint at DEM step "
+            << label(dem->step_count()) << nl;
     }
-
-    const fileName outDir(coupling.demOutputPath(runTime));
-    try
+    else
     {
-        dem->create_run_folder(outDir, false);
-    }
-    catch (const std::exception& e)
-    {
-        FatalIOErrorInFunction(cdict)
-            << "entry 'demOutput': " << e.what() << nl
-            << "    remove it (./Allclean) or choose another demOutput" << nl
-            << exit(FatalIOError);
+        try
+        {
+            dem->create_run_folder(outDir, false);
+        }
+        catch (const std::exception& e)
+        {
+            FatalIOErrorInFunction(cdict)
+                << "entry 'demOutput': " << e.what() << nl
+                << "    remove it (./Allclean) or choose another demOutput" << nl
+                << exit(FatalIOError);
+        }
     }
 
     ::slagdem::coupling::CouplingSettings settings;

@@ -15,6 +15,8 @@ Environment as test_slagdemfoam.py: SLAGDEM_FOAM, SLAGDEM_SOURCE, SLAGDEM_WORK, 
   and the particles are dragged.
 - Parallel: each quick case decomposed on 2 processes (gas and DEM) gives the serial run's gas fields
   and particles (see the class for the tolerances and why).
+- Restart: a coupled run continued from a gas write time is byte for byte the run that never stopped
+  (one and two processes); a DEM folder that does not match the gas's start time is refused.
 - BadDemInput: a DEM case that does not fit the mesh, or is invalid, stops the solver before its
   first step with a FatalIOError naming the entry.
 """
@@ -328,9 +330,89 @@ class Parallel(unittest.TestCase):
         self.assertGreater(migrated, 100)
         self.compare("sp-sw (moving particles)", ser, par, 1e-9, intervals, end)
 
+    def test_restart(self):
+        Restart.runs(self, 2)
+
     def test_shipped_solver_settings(self):
         ser, par = self.pair("nsp-nsw")
         self.compare("nsp-nsw (shipped solver settings)", ser, par, 1e-5)
+
+
+def set_control(d, **entries):
+    path = os.path.join(d, "system", "controlDict")
+    with open(path) as f:
+        text = f.read()
+    for k, v in entries.items():
+        text = re.sub(rf"^{k} .*$", f"{k} {v};", text, count=1, flags=re.M)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+class Restart(unittest.TestCase):
+    """A coupled run continued from a gas write time (startFrom latestTime; the DEM from its checkpoint
+    of that time) is the run that never stopped: 10 intervals straight against 5 + 5, every gas field
+    of the last time and every DEM output (energy.csv, final_state.csv, wall_impacts.csv, the frames,
+    particles.pvd) byte for byte, on one process (here) and on two (Parallel.test_restart: the
+    continuation on the decomposed case)."""
+
+    def runs(self, np):
+        tag = f"np{np}"
+        full = quick_case("sp-sw", f"restart-full-{tag}")
+        half = quick_case("sp-sw", f"restart-half-{tag}")
+        for d in (full, half):
+            set_control(d, endTime="1e-05", writeInterval="5e-06")
+        env = dict(os.environ, SLAGDEM_FOAM=FOAM, MPIRUN=os.environ.get("MPIRUN", "mpirun --oversubscribe"))
+        allrun = [os.path.join(full, "Allrun")] + (["-np", str(np)] if np > 1 else [])
+        p = subprocess.run(allrun, cwd=full, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        set_control(half, endTime="5e-06")
+        allrun[0] = os.path.join(half, "Allrun")
+        p = subprocess.run(allrun, cwd=half, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        set_control(half, endTime="1e-05")
+        cmd = [FOAM] if np == 1 else env["MPIRUN"].split() + ["-np", str(np), FOAM, "-parallel"]
+        p = run(cmd, half)
+        self.assertIn("Continuing the DEM run folder", p.stdout)
+        self.assertIn("from its checkpoint at DEM step 500", p.stdout)
+        if np > 1:
+            run(["reconstructPar", "-latestTime"], half)
+        for f in ("U", "p", "phi", "k", "omega", "nut", "alpha.gas", "Ksl", "Us", "uniform/swirlDrive"):
+            with open(os.path.join(full, "1e-05", f), "rb") as a, open(os.path.join(half, "1e-05", f), "rb") as b:
+                self.assertEqual(a.read(), b.read(), f)
+        names = ["energy.csv", "final_state.csv", "wall_impacts.csv", "particles.pvd"]
+        frames = sorted(os.listdir(os.path.join(full, "dem", "particles")))
+        self.assertEqual(frames, ["frame-000000000500.vtp", "frame-000000001000.vtp"])
+        self.assertEqual(sorted(os.listdir(os.path.join(half, "dem", "particles"))), frames)
+        for f in names + [os.path.join("particles", n) for n in frames]:
+            with open(os.path.join(full, "dem", f), "rb") as a, open(os.path.join(half, "dem", f), "rb") as b:
+                self.assertEqual(a.read(), b.read(), f)
+
+    def test_one_process(self):
+        self.runs(1)
+
+    def test_dem_checkpoint_of_another_time(self):
+        """The DEM folder's newest checkpoint is not at the gas's start time: stop, naming demOutput."""
+        d = quick_case("sp-sw", "restart-mismatch")
+        set_control(d, endTime="1e-05", writeInterval="5e-06")
+        run([os.path.join(d, "Allrun")], d)
+        shutil.copytree(os.path.join(d, "1e-05"), os.path.join(d, "2e-05"))  # a gas time the DEM never reached
+        set_control(d, endTime="3e-05")
+        p = run([FOAM], d, check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("FOAM FATAL IO ERROR", p.stdout)
+        self.assertIn("entry 'demOutput'", p.stdout)
+        self.assertIn("is at DEM step 1000", p.stdout)
+
+    def test_no_dem_folder(self):
+        d = quick_case("sp-sw", "restart-no-dem")
+        set_control(d, endTime="1e-05", writeInterval="5e-06")
+        run([os.path.join(d, "Allrun")], d)
+        shutil.rmtree(os.path.join(d, "dem"))
+        set_control(d, endTime="2e-05")
+        p = run([FOAM], d, check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("entry 'demOutput'", p.stdout)
+        self.assertIn("cannot be continued", p.stdout)
 
 
 class VoidFraction(unittest.TestCase):

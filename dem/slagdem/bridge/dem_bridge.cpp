@@ -45,6 +45,7 @@ struct DemRun::Impl {
   std::int64_t start_step = 0;
   bool finished = false;
 
+  void init_slots();
   std::size_t owned() const { return domain ? s->owned_count() : s->particles().size(); }
 
   // the slots of this process's particles (in id order), their radii and masses
@@ -152,6 +153,12 @@ std::unique_ptr<DemRun> DemRun::open(const std::string& case_path, const std::ve
   } catch (const std::exception& e) {  // InsertionError and the like: the case cannot be started
     throw InputError(e.what());
   }
+  m.init_slots();
+  return r;
+}
+
+void DemRun::Impl::init_slots() {
+  Impl& m = *this;
   if (m.domain) {
     m.builds_seen = m.s->neighbor_list().builds;
     m.reslot();
@@ -172,6 +179,43 @@ std::unique_ptr<DemRun> DemRun::open(const std::string& case_path, const std::ve
   }
   m.sorts_seen = m.s->sorts;
   m.sync();
+}
+
+std::unique_ptr<DemRun> DemRun::resume(const std::string& dir) {
+  std::unique_ptr<DemRun> r(new DemRun());
+  Impl& m = *r->impl_;
+  const parallel::Comm& comm = parallel::Comm::world();
+  try {
+    m.c = read_run_folder_case(dir);
+    m.d = derive(m.c);
+    m.s = std::make_unique<System>(m.c);
+    m.domain = std::make_unique<parallel::Domain>(comm);
+    load_checkpoint(dir, *m.s, *m.domain, m.sch, {});
+    if (!comm.parallel()) m.domain.reset();
+  } catch (const io::InputError& e) {
+    throw InputError(e.what());
+  } catch (const SimulationError& e) {
+    throw PhysicalFault(e.what());
+  }
+  m.dir = dir;
+  RunOptions opts;
+  opts.quiet = true;
+  m.runner = std::make_unique<Runner>(*m.s, m.c, fs::path(dir), opts, m.d.total_steps);
+  try {
+    m.runner->at_root([&] {
+      m.runner->resume_outputs(m.sch, true);
+      m.runner->open_energy(false);
+    });
+    m.runner->share_frames();
+    // the host writes a frame with every checkpoint (the gas's write times): the checkpoint's
+    // frame, dropped above as the end of the earlier segment, belongs to the continued run
+    m.runner->write_frame();
+  } catch (const io::OutputError& e) {
+    throw InputError(e.what());
+  }
+  m.t0 = std::chrono::steady_clock::now();
+  m.start_step = m.s->step_count;
+  m.init_slots();
   return r;
 }
 

@@ -61,6 +61,11 @@ class DemRun {
 
   static std::unique_ptr<DemRun> open(const std::string& case_path,
                                       const std::vector<std::string>& overrides = {});
+  // Continues the run folder `dir` (written by create_run_folder and checkpoint(), on any number of
+  // processes) from its newest valid checkpoint: the case is the folder's case.resolved.yaml, the
+  // outputs are continued as by `slagdem restart` (rows and frames after the checkpoint dropped).
+  // Throws InputError (not a run folder, no usable checkpoint).
+  static std::unique_ptr<DemRun> resume(const std::string& dir);
   ~DemRun();
   DemRun(const DemRun&) = delete;
   DemRun& operator=(const DemRun&) = delete;
