@@ -85,10 +85,25 @@ class Run:
 
 # ---- K* ------------------------------------------------------------------------------------------
 
-def plot_k_star(runs, out, k_ref, ref_label):
+def run_tstar(r):
+    """The run's t* [s] from its energy.csv (time / t_over_tstar), None without a body force."""
+    t, q = r.energy["time"], r.energy["t_over_tstar"]
+    k = np.nonzero(q > 0)[0]
+    return float(t[k[-1]] / q[k[-1]]) if k.size else None
+
+
+def plot_k_star(runs, out, k_ref, ref_label, ref_index=0):
+    # a run without t* (a coupled run: no body force) is put on the time scale of the reference run,
+    # else of the first run that has one, so that drag and body force share one axis
+    scales = [run_tstar(r) for r in runs]
+    common = scales[ref_index] if scales[ref_index] else next((x for x in scales if x), None)
     series, plateaus = [], []
-    for r in runs:
+    borrowed = []
+    for r, ts in zip(runs, scales):
         t = r.energy["t_over_tstar"]
+        if ts is None and common:
+            t = r.energy["time"] / common
+            borrowed.append(r.label)
         k = r.energy["kinetic_energy"] / k_ref
         series.append((r, t, k))
         q = r.analysis["equilibrium"]
@@ -115,7 +130,7 @@ def plot_k_star(runs, out, k_ref, ref_label):
     if log:
         ax.set_yscale("log")
         ax.set_ylim(bottom=0.7 * max(positive.min(), 1e-12 * positive.max()))
-    ax.set_xlabel("t/t*")
+    ax.set_xlabel("t/t*" + (f"  (t* = {common:.3g} s for {', '.join(borrowed)}: no body force)" if borrowed else ""))
     ax.set_ylabel("K* = K / K_ref")
     ax.set_title(f"K*, K_ref = max K of {ref_label} = {k_ref:.3g} J; plateaus: dot at t_eq, dashed mean, band ± std",
                  fontsize=9)
@@ -333,7 +348,8 @@ def main(argv=None):
     k_ref = float(np.max(sio.read_energy(ref_dir)["kinetic_energy"], initial=0.0))
     if not k_ref > 0:
         raise SystemExit(f"error: reference run {ref_dir} has no positive kinetic energy")
-    plot_k_star(runs, args.out, k_ref, ref_label)
+    same = [k for k, d in enumerate(args.runs) if os.path.realpath(d) == os.path.realpath(ref_dir)]
+    plot_k_star(runs, args.out, k_ref, ref_label, same[0] if same else 0)
     vmax = plot_topview(runs, args.out)
     plot_wall_patch(runs, args.out, args.patch_width)
     plot_profiles(runs, args.out)
