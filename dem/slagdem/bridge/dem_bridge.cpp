@@ -26,9 +26,9 @@ struct DemRun::Impl {
   Derived d;
   std::unique_ptr<parallel::Domain> domain;  // on several processes
   std::unique_ptr<System> s;
-  // slot k holds the particle with id ids[k]; storage index i (owned) is in slot slot_of[i].
-  // One process: the storage order after the set-up, for the whole run. Several: this process's
-  // particles in id order, renewed when a neighbour build may have moved particles between processes.
+  // slot k holds the particle with id ids[k]; storage index i (owned) is in slot slot_of[i]. The
+  // slots are this process's particles in id order (the same after a restart, whatever the storage
+  // order), renewed on several processes when a neighbour build may have moved particles between them.
   std::vector<std::int64_t> ids;
   std::unordered_map<std::int64_t, std::uint32_t> slot_by_id;
   std::vector<std::uint32_t> slot_of;
@@ -159,24 +159,8 @@ std::unique_ptr<DemRun> DemRun::open(const std::string& case_path, const std::ve
 
 void DemRun::Impl::init_slots() {
   Impl& m = *this;
-  if (m.domain) {
-    m.builds_seen = m.s->neighbor_list().builds;
-    m.reslot();
-  } else {
-    const Particles& p = m.s->particles();
-    const std::size_t n = p.size();
-    m.ids = p.id;
-    m.slot_of.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      m.slot_by_id.emplace(p.id[i], static_cast<std::uint32_t>(i));
-      m.slot_of[i] = static_cast<std::uint32_t>(i);
-    }
-    m.x.assign(n, Vec3::Zero());
-    m.v.assign(n, Vec3::Zero());
-    m.force.assign(n, Vec3::Zero());
-    m.radius = p.radius;
-    m.mass = p.mass;
-  }
+  m.builds_seen = m.s->neighbor_list().builds;
+  m.reslot();
   m.sorts_seen = m.s->sorts;
   m.sync();
 }

@@ -8,8 +8,8 @@
 //   dem->add_velocity(dv);                                  // a kick between steps
 //   dem->finish();                                          // final_state.csv, summary.json, ...
 //
-// Particles are seen in a fixed order (the DEM's storage order after its set-up; later re-sorting
-// by the DEM is hidden): x(), v() are 3 doubles per particle and are current after every step.
+// Particles are seen in a fixed order (by id; the DEM's re-sorting is hidden): x(), v() are 3
+// doubles per particle and are current after every step.
 //
 // Several processes: a host that started MPI (slagdemFoam -parallel) calls join_host_mpi() before
 // open(); the DEM is then decomposed among the host's processes (azimuthal sectors, as `mpirun
