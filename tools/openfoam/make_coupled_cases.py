@@ -9,7 +9,7 @@ with body_force none (the gas drives the particles), and Allrun / Allclean. The 
 variants are in VARIANTS below; cases/coupled/README.md explains them.
 
     tools/openfoam/make_coupled_cases.py            # rewrites every case
-    tools/openfoam/make_coupled_cases.py --utheta 12 --out /tmp/c --regimes nsp-nsw --variants slice
+    tools/openfoam/make_coupled_cases.py --utheta 8 --out /tmp/c --regimes nsp-nsw --variants slice
 """
 import argparse
 import os
@@ -25,8 +25,9 @@ import make_case  # noqa: E402
 
 REGIMES = ["nsp-nsw", "nsp-sw", "sp-nsw", "sp-sw"]
 DEM_DT = 1e-8
-# the target mean azimuthal gas velocity [m/s] (cases/coupled/README.md: calibration)
-UTHETA = 12.0
+# the target mean azimuthal gas velocity [m/s]: the first wall impacts of the NSP-NSW slice then have
+# the mean speed of the body-force slice case (cases/coupled/README.md: Calibration of the swirl)
+UTHETA = 6.0
 VARIANTS = {
     # a few coupling intervals: CI
     "quick": {"interval": 100, "drag": 10, "intervals": 5, "write_every": 5, "void": "divided"},
