@@ -103,6 +103,11 @@ foamCellMesh::foamCellMesh(const fvMesh& mesh, const word& wallPatch)
                 << exit(FatalError);
         }
     }
+    localCell_.setSize(nGlobal_, -1);
+    forAll(globalCell_, c)
+    {
+        localCell_[globalCell_[c]] = c;
+    }
     globalV_.setSize(nGlobal_, 0);
     globalC_.setSize(nGlobal_, Zero);
     forAll(globalCell_, c)
@@ -181,6 +186,15 @@ foamCellMesh::CellId foamCellMesh::find_cell(const Vec3& x) const
 {
     const label c = findLocal(wrap(x));
     return c < 0 ? ::slagdem::coupling::kNoCell : CellId(globalCell_[c]);
+}
+
+foamCellMesh::CellId foamCellMesh::find_cell_near(const Vec3& x, CellId hint) const
+{
+    if (hint >= 0 && hint < nGlobal_ && localCell_[label(hint)] >= 0)
+    {
+        hint_ = localCell_[label(hint)];
+    }
+    return find_cell(x);
 }
 
 void foamCellMesh::find_remote(const std::vector<Vec3>& x, std::vector<CellId>& cell) const

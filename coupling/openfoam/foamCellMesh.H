@@ -48,6 +48,8 @@ class foamCellMesh
     foamProcesses procs_;
     //- global (undecomposed) id of each of this processor's cells; identity in a serial run
     labelList globalCell_;
+    //- this processor's cell of each global id, -1 for the others' cells
+    labelList localCell_;
     label nGlobal_;
     scalarField globalV_;
     vectorField globalC_;
@@ -71,6 +73,7 @@ public:
     double cell_volume(CellId c) const override;
     Vec3 cell_centre(CellId c) const override;
     CellId find_cell(const Vec3& x) const override;
+    CellId find_cell_near(const Vec3& x, CellId hint) const override;
     void find_remote(const std::vector<Vec3>& x, std::vector<CellId>& cell) const override;
     const ::slagdem::coupling::Processes& processes() const override { return procs_; }
 

@@ -2,6 +2,7 @@
 #include "slagdem/coupling/coupling_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 #include <string>
 #include <stdexcept>
@@ -16,7 +17,14 @@ Interpolation parse_interpolation(const std::string& name) {
 
 const char* to_string(Interpolation m) { return m == Interpolation::Cell ? "cell" : "trilinear"; }
 
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
 void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
+  const auto t0 = std::chrono::steady_clock::now();
   CouplingLoop& L = loop_;
   if (!L.by_id_ && p.n != L.b_.size())
     throw std::logic_error("FluidForce: the particle count changed inside a coupling interval");
@@ -48,6 +56,7 @@ void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
     }
     force[i] = f;
   }
+  L.times_.drag += seconds_since(t0);
 }
 
 CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& settings, DemStepper& dem,
@@ -83,7 +92,18 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
 }
 
 void CouplingLoop::refresh_void_fraction() {
-  compute_void_fraction(mesh_, settings_.void_fraction, dem_.particles(), vf_);
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    // each particle's cell of the last interval as the guess of its lookup
+    const ParticleArrays p = dem_.particles();
+    hints_.assign(p.n, kNoCell);
+    if (!cell_of_key_.empty())
+      for (std::size_t i = 0; i < p.n; ++i) {
+        const std::size_t k = key(p, i);
+        if (k < cell_of_key_.size()) hints_[i] = cell_of_key_[k];
+      }
+    compute_void_fraction(mesh_, settings_.void_fraction, p, vf_, hints_.data());
+  }
   if (!(vf_.min_alpha > 0.0)) {
     std::ostringstream s;
     s << "coupling: the particles' volume exceeds the volume of gas cell " << vf_.min_alpha_cell
@@ -94,11 +114,13 @@ void CouplingLoop::refresh_void_fraction() {
   if (!by_id_) {
     n_keys_ = p.n;
     cell_of_key_ = vf_.particle_cell;
+    times_.void_fraction += seconds_since(t0);
     return;
   }
   cell_of_key_.assign(n_keys_, kNoCell);
   for (std::size_t i = 0; i < p.n; ++i) cell_of_key_[static_cast<std::size_t>(p.id[i])] = vf_.particle_cell[i];
   mesh_.processes().max(cell_of_key_.data(), n_keys_);
+  times_.void_fraction += seconds_since(t0);
 }
 
 IntervalReport CouplingLoop::advance() {
@@ -112,7 +134,11 @@ IntervalReport CouplingLoop::advance() {
 
   // 1. N DEM steps with u^n, alpha^n
   const int m = settings_.dem_steps_per_drag;
+  const double drag0 = times_.drag;
+  auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < settings_.dem_steps_per_gas_step / m; ++k) dem_.step(settings_.dem_dt * m, fluid_);
+  times_.dem += seconds_since(t0) - (times_.drag - drag0);
+  t0 = std::chrono::steady_clock::now();
 
   // 2. exchange fields from the interval's sums (of all processes: a particle that changed process
   // during the interval has parts of its sums on both)
@@ -134,7 +160,9 @@ IntervalReport CouplingLoop::advance() {
     procs.sum(b_.data(), n_keys_);  // each particle's whole B_p, for its kick
   }
   const std::vector<CellId> cells = cell_of_key_;  // this interval's cells (for the kick)
+  times_.exchange += seconds_since(t0);
   refresh_void_fraction();                         // alpha^{n+1} at the new positions
+  t0 = std::chrono::steady_clock::now();
   ex_.alpha.assign(nc, 1.0);
   ex_.K.assign(nc, 0.0);
   ex_.Us.assign(nc, Vec3::Zero());
@@ -151,9 +179,14 @@ IntervalReport CouplingLoop::advance() {
   rep.reassigned_points = vf_.reassigned_points;
 
   // 3. the gas step
+  times_.exchange += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   gas_.advance(ex_, dtg);
+  times_.gas += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   if (!settings_.two_way) {
     rep.particle_drag_impulse = rep.dem_impulse;
+    times_.exchange += seconds_since(t0);
     return rep;
   }
   const Vec3* un = gas_.velocity();
@@ -175,6 +208,7 @@ IntervalReport CouplingLoop::advance() {
   procs.sum(kicks.data(), 3);
   rep.particle_drag_impulse = rep.dem_impulse + kicks;
   dem_.add_velocity(dv_.data());
+  times_.exchange += seconds_since(t0);
   return rep;
 }
 

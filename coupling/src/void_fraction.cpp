@@ -38,7 +38,7 @@ const std::vector<Vec3>& divided_unit_points() {
 }
 
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
-                           VoidFraction& out) {
+                           VoidFraction& out, const CellId* hints) {
   const Processes& procs = mesh.processes();
   const std::size_t nc = mesh.n_cells();
   out.alpha.assign(nc, 1.0);
@@ -51,7 +51,7 @@ void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const 
   std::vector<Vec3> miss;
   std::vector<std::size_t> miss_of;
   for (std::size_t i = 0; i < p.n; ++i) {
-    const CellId c = mesh.find_cell(p.x[i]);
+    const CellId c = hints ? mesh.find_cell_near(p.x[i], hints[i]) : mesh.find_cell(p.x[i]);
     out.particle_cell[i] = c;
     if (c == kNoCell) {
       miss.push_back(p.x[i]);
@@ -95,7 +95,7 @@ void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const 
     double given = 0.0;
     for (std::size_t k = 1; k < unit.size(); ++k) {
       const Vec3 xk = p.x[i] + p.radius[i] * unit[k];
-      const CellId ck = mesh.find_cell(xk);
+      const CellId ck = mesh.find_cell_near(xk, c);
       if (ck == kNoCell) {
         miss.push_back(xk);
         miss_of.push_back(i);

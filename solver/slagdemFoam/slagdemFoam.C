@@ -160,7 +160,17 @@ int main(int argc, char *argv[])
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         Info<< "Coupled run: " << wall << " s (gas steps " << gasSeconds << " s, DEM and coupling "
             << wall - gasSeconds << " s), " << label(dem->step_count()) << " DEM steps, "
-            << label(dem->wall_impacts()) << " particles touched the wall" << nl << endl;
+            << label(dem->wall_impacts()) << " particles touched the wall" << nl;
+        if (couplingLoop.valid())
+        {
+            const auto& t = couplingLoop->times();
+            Info<< "Coupling loop: DEM steps " << t.dem << " s, drag " << t.drag
+                << " s, void fraction " << t.void_fraction << " s, exchange and kick " << t.exchange
+                << " s, gas " << t.gas << " s; outside the loop (the balance log, the gas's and the"
+                << " DEM's outputs) " << wall - (t.dem + t.drag + t.void_fraction + t.exchange + t.gas)
+                << " s" << nl;
+        }
+        Info<< endl;
     }
 
     Info<< "End\n" << endl;

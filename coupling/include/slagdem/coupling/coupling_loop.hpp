@@ -116,6 +116,15 @@ struct IntervalReport {
   std::size_t reassigned_points = 0;
 };
 
+// Where the time of the coupling intervals went [s, wall clock, since the loop was made].
+struct CouplingTimes {
+  double dem = 0.0;            // the DEM's own steps (contacts, integration, its outputs)
+  double drag = 0.0;           // FluidForce::evaluate
+  double void_fraction = 0.0;  // locating the particles, alpha
+  double gas = 0.0;            // GasSolver::advance
+  double exchange = 0.0;       // the per-cell sums, K_sl and U_s, the kick (and the sums over processes)
+};
+
 class CouplingLoop {
  public:
   // The meshes, the DEM and the gas must outlive the loop. The void fraction of the particles' current
@@ -129,6 +138,7 @@ class CouplingLoop {
   const VoidFraction& void_fraction() const { return vf_; }
   const ExchangeFields& exchange() const { return ex_; }
   const DragLaw& drag_law() const { return *law_; }
+  const CouplingTimes& times() const { return times_; }
 
  private:
   friend class FluidForce;
@@ -154,6 +164,8 @@ class CouplingLoop {
   std::vector<double> b_;       // B_p = sum_k beta_eff dt [kg]
   std::vector<Vec3> impulse_;   // sum_k F_d dt per particle
   std::vector<Vec3> dv_;
+  std::vector<CellId> hints_;
+  CouplingTimes times_;
 };
 
 }  // namespace slagdem::coupling

@@ -26,6 +26,12 @@ class CellMesh {
   virtual Vec3 cell_centre(CellId c) const = 0;
   // The cell that contains x (periodic directions wrapped), kNoCell outside the mesh.
   virtual CellId find_cell(const Vec3& x) const = 0;
+  // The same with a guess: `hint` is a cell at or near x (e.g. the point's cell of the last coupling
+  // interval), kNoCell for none; a mesh with an expensive lookup tries it and its neighbours first.
+  virtual CellId find_cell_near(const Vec3& x, CellId hint) const {
+    (void)hint;
+    return find_cell(x);
+  }
   // Stencil of a smooth interpolation of cell-centred values at x (x inside `cell`). Default: the
   // cell itself with weight 1 (cell-value interpolation).
   virtual Stencil interpolation_stencil(const Vec3& x, CellId cell) const;

@@ -46,7 +46,9 @@ struct VoidFraction {
   std::size_t reassigned_points = 0; // "divided" points outside the mesh given to the centre's cell
 };
 
+// hints (may be null): per particle a cell at or near its centre (the last interval's), which makes
+// the lookups of a mesh like the fvMesh's several times faster.
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
-                           VoidFraction& out);
+                           VoidFraction& out, const CellId* hints = nullptr);
 
 }  // namespace slagdem::coupling
