@@ -295,6 +295,25 @@ class Compare(unittest.TestCase):
         np.testing.assert_allclose(self.rows_of(k, "gas")["k_star"], e["kinetic_energy"] / k_ref, rtol=1e-8)
         self.assertIn("Reference run (K_ref): **wall**", read_text(os.path.join(out, "report.md")))
 
+    def test_run_without_tstar(self):
+        """A run without a body force (as a coupled run's DEM folder) has no t*: the K* figure puts it on
+        the reference run's t* (time / t*_ref, t*_ref = 2e-4 s of the slice cases)."""
+        nobf = os.path.join(self.tmp, "no-body-force")
+        slagdem("run", os.path.join(SRC, "cases", "body-force", "nsp-nsw", "slice.yaml"), "--out", nobf, "--quiet",
+                "--set", "body_force.type=none", "--set", "time.steps=1000",
+                "--set", "output={energy_every: 100, frame_every_tstar: 0, checkpoint_every_tstar: 0}")
+        e = columns(os.path.join(nobf, "energy.csv"))
+        self.assertTrue(np.all(e["t_over_tstar"] == 0))
+        out = os.path.join(self.tmp, "report-nobf")
+        r = slagdem("compare", self.gas, nobf, "--out", out, "--labels", "gas", "drag", "--quiet")
+        self.assertEqual(r.returncode, 0)
+        k = columns(os.path.join(out, "k_star.csv"))
+        g = columns(os.path.join(self.gas, "energy.csv"))
+        tstar = g["time"][-1] / g["t_over_tstar"][-1]
+        self.assertAlmostEqual(tstar, 2.0e-4, delta=1e-9)
+        np.testing.assert_allclose(self.rows_of(k, "drag")["t_over_tstar"], e["time"] / tstar, rtol=1e-12)
+        np.testing.assert_allclose(self.rows_of(k, "gas")["t_over_tstar"], g["t_over_tstar"], rtol=1e-12)
+
     def test_frames(self):
         frames = sorted(f for f in os.listdir(os.path.join(self.wall, "particles")) if f.endswith(".vtp"))
         steps = [int(f[6:-4]) for f in frames]

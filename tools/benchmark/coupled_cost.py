@@ -36,6 +36,8 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools", "openfoam"))
 import make_coupled_cases  # noqa: E402
 
+SPLIT = re.compile(r"^Coupling loop: DEM steps ([0-9.eE+-]+) s, drag ([0-9.eE+-]+) s, void fraction ([0-9.eE+-]+) s, "
+                   r"exchange and kick ([0-9.eE+-]+) s, gas ([0-9.eE+-]+) s")
 LOOP = re.compile(r"^Coupled run: ([0-9.eE+-]+) s \(gas steps ([0-9.eE+-]+) s, DEM and coupling ([0-9.eE+-]+) s\)")
 
 
@@ -71,6 +73,7 @@ def main(argv=None):
     interval = make_coupled_cases.VARIANTS["slice"]["interval"]
     if a.steps <= 0 or a.steps % interval:
         ap.error(f"--steps must be a positive multiple of the coupling interval {interval}")
+    a.slagdem, a.foam = os.path.abspath(a.slagdem), os.path.abspath(a.foam)
     for exe in (a.slagdem, a.foam):
         if not os.access(exe, os.X_OK):
             ap.error(f"not an executable: {exe} (build with tools/build.sh)")
@@ -116,12 +119,15 @@ def main(argv=None):
             raise SystemExit(f"slagdemFoam failed: see {cc}/log.slagdemFoam")
         with open(os.path.join(bf, "summary.json")) as f:
             summary = json.load(f)
-        loop = None
+        loop, split = None, None
         with open(os.path.join(cc, "log.slagdemFoam")) as f:
             for line in f:
                 m = LOOP.match(line)
                 if m:
                     loop = [float(x) for x in m.groups()]
+                m = SPLIT.match(line)
+                if m:
+                    split = [float(x) for x in m.groups()]
         if loop is None:
             raise SystemExit(f"no 'Coupled run:' line in {cc}/log.slagdemFoam")
         with open(os.path.join(cc, "dem", "summary.json")) as f:
@@ -131,6 +137,9 @@ def main(argv=None):
             "body_force_process_s": done["body force"], "body_force_loop_s": summary["wall_seconds"],
             "coupled_process_s": done["coupled"], "coupled_loop_s": loop[0], "coupled_gas_s": loop[1],
             "coupled_dem_s": loop[2], "blockMesh_s": t_mesh,
+            # the coupled run's DEM steps alone, and what the coupling adds to them
+            "coupled_dem_steps_s": split[0] if split else float("nan"),
+            "coupled_overhead_s": loop[0] - split[0] if split else float("nan"),
             "body_force_wall_impacts": summary.get("wall_impacts"), "coupled_wall_impacts": cc_summary.get("wall_impacts"),
         }
         print("  " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()
@@ -139,7 +148,7 @@ def main(argv=None):
 
     med = {k: statistics.median(r[k] for r in rows) for k in
            ("body_force_process_s", "body_force_loop_s", "coupled_process_s", "coupled_loop_s", "coupled_gas_s",
-            "coupled_dem_s", "blockMesh_s")}
+            "coupled_dem_s", "blockMesh_s", "coupled_dem_steps_s", "coupled_overhead_s")}
     ratio_process = med["coupled_process_s"] / med["body_force_process_s"]
     ratio_loop = med["coupled_loop_s"] / med["body_force_loop_s"]
     result = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "regime": a.regime, "steps": a.steps,
@@ -158,7 +167,13 @@ def main(argv=None):
           f"| process wall time [s] | {med['body_force_process_s']:.1f} | {med['coupled_process_s']:.1f} | **{ratio_process:.3f}** |",
           f"| loop [s] | {med['body_force_loop_s']:.1f} | {med['coupled_loop_s']:.1f} (gas {med['coupled_gas_s']:.1f}, DEM and coupling {med['coupled_dem_s']:.1f}) | {ratio_loop:.3f} |",
           f"| wall impacts (summary.json) | {rows[0]['body_force_wall_impacts']} | {rows[0]['coupled_wall_impacts']} | |",
-          "", f"blockMesh (once per coupled case, not in the times above): {med['blockMesh_s']:.2f} s.", ""]
+          f"| the coupled run's DEM steps alone [s] | | {med['coupled_dem_steps_s']:.1f} | |",
+          f"| what the coupling adds to them (gas, drag, void fraction, exchange, logs) [s] | | "
+          f"{med['coupled_overhead_s']:.1f} | coupled / its own DEM: {med['coupled_process_s'] / med['coupled_dem_steps_s']:.3f} |",
+          "", f"blockMesh (once per coupled case, not in the times above): {med['blockMesh_s']:.2f} s.",
+          "The two runs differ in how the particles move (the gas leaves most of them in the slow central core,"
+          " the body force throws them at the wall), so their DEM steps cost differently; the last two rows"
+          " separate the coupling's own cost.", ""]
     with open(os.path.join(a.out, "coupled_cost.md"), "w") as f:
         f.write("\n".join(md))
     print("\n".join(md))
