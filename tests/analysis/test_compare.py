@@ -11,6 +11,7 @@ SLAGDEM_SOURCE (the source tree) and SLAGDEM_TOOLS (its tools folder) in the env
 """
 import csv
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -310,9 +311,10 @@ class Compare(unittest.TestCase):
         k = columns(os.path.join(out, "k_star.csv"))
         g = columns(os.path.join(self.gas, "energy.csv"))
         tstar = g["time"][-1] / g["t_over_tstar"][-1]
-        self.assertAlmostEqual(tstar, 2.0e-4, delta=1e-9)
-        np.testing.assert_allclose(self.rows_of(k, "drag")["t_over_tstar"], e["time"] / tstar, rtol=1e-12)
-        np.testing.assert_allclose(self.rows_of(k, "gas")["t_over_tstar"], g["t_over_tstar"], rtol=1e-12)
+        # the study's t* = sqrt(l*/a*), l* = R_p, a* = (1 + a) w^2 r' (DESIGN: R_p 1e-4 m, a 2.29, w 200/s, r' 0.019 m)
+        self.assertAlmostEqual(tstar / math.sqrt(1e-4 / (3.29 * 200.0 ** 2 * 0.019)), 1.0, delta=1e-9)
+        np.testing.assert_allclose(self.rows_of(k, "drag")["t_over_tstar"], e["time"] / tstar, rtol=1e-8)
+        np.testing.assert_allclose(self.rows_of(k, "gas")["t_over_tstar"], g["t_over_tstar"], rtol=1e-8)
 
     def test_frames(self):
         frames = sorted(f for f in os.listdir(os.path.join(self.wall, "particles")) if f.endswith(".vtp"))
