@@ -73,14 +73,16 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
   if (by_id_) {
     const ParticleArrays p = dem_.particles();
     if (p.n > 0 && p.id == nullptr) throw std::logic_error("coupling on several processes: the DEM gives no particle ids");
-    std::int64_t top = -1;
+    std::int64_t top_and_negative[2] = {-1, 0};  // the largest id; whether an id is negative
     double count = static_cast<double>(p.n);
     for (std::size_t i = 0; i < p.n; ++i) {
-      if (p.id[i] < 0) throw std::invalid_argument("coupling: a particle with a negative id");
-      top = std::max(top, p.id[i]);
+      top_and_negative[0] = std::max(top_and_negative[0], p.id[i]);
+      if (p.id[i] < 0) top_and_negative[1] = 1;
     }
-    mesh_.processes().max(&top, 1);
+    mesh_.processes().max(top_and_negative, 2);  // every process decides alike
     mesh_.processes().sum(&count, 1);
+    const std::int64_t top = top_and_negative[0];
+    if (top_and_negative[1] != 0) throw std::invalid_argument("coupling: a particle with a negative id");
     // per-particle sums are kept in arrays indexed by id on every process
     if (static_cast<double>(top) >= 4.0 * count + 1024.0)
       throw std::invalid_argument("coupling on several processes: the particle ids must be about 0 .. n-1 (the "
