@@ -46,6 +46,13 @@ struct DemRun::Impl {
   bool finished = false;
 
   void init_slots();
+  // the run folder's outputs, on the schedule of `slagdem run` (quiet: the host reports progress)
+  void make_runner(const std::string& folder) {
+    dir = folder;
+    RunOptions opts;
+    opts.quiet = true;
+    runner = std::make_unique<Runner>(*s, c, fs::path(folder), opts, d.total_steps);
+  }
   std::size_t owned() const { return domain ? s->owned_count() : s->particles().size(); }
 
   // the slots of this process's particles (in id order), their radii and masses
@@ -181,10 +188,7 @@ std::unique_ptr<DemRun> DemRun::resume(const std::string& dir) {
   } catch (const SimulationError& e) {
     throw PhysicalFault(e.what());
   }
-  m.dir = dir;
-  RunOptions opts;
-  opts.quiet = true;
-  m.runner = std::make_unique<Runner>(*m.s, m.c, fs::path(dir), opts, m.d.total_steps);
+  m.make_runner(dir);
   try {
     m.runner->at_root([&] {
       m.runner->resume_outputs(m.sch, true);
@@ -224,10 +228,7 @@ void DemRun::create_run_folder(const std::string& dir, bool force) {
   } catch (const io::InputError& e) {
     throw InputError(e.what());
   }
-  m.dir = dir;
-  RunOptions opts;
-  opts.quiet = true;
-  m.runner = std::make_unique<Runner>(*m.s, m.c, fs::path(dir), opts, m.d.total_steps);
+  m.make_runner(dir);
   try {
     m.runner->at_root([&] { m.runner->open_energy(true); });
   } catch (const io::OutputError& e) {
