@@ -95,24 +95,20 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
 
 void CouplingLoop::refresh_void_fraction() {
   const auto t0 = std::chrono::steady_clock::now();
-  {
-    // each particle's cell of the last interval as the guess of its lookup
-    const ParticleArrays p = dem_.particles();
-    hints_.assign(p.n, kNoCell);
-    if (!cell_of_key_.empty())
-      for (std::size_t i = 0; i < p.n; ++i) {
-        const std::size_t k = key(p, i);
-        if (k < cell_of_key_.size()) hints_[i] = cell_of_key_[k];
-      }
-    compute_void_fraction(mesh_, settings_.void_fraction, p, vf_, hints_.data());
+  const ParticleArrays p = dem_.particles();
+  // each particle's cell of the last interval as the guess of its lookup
+  hints_.assign(p.n, kNoCell);
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const std::size_t k = key(p, i);
+    if (k < cell_of_key_.size()) hints_[i] = cell_of_key_[k];
   }
+  compute_void_fraction(mesh_, settings_.void_fraction, p, vf_, hints_.data());
   if (!(vf_.min_alpha > 0.0)) {
     std::ostringstream s;
     s << "coupling: the particles' volume exceeds the volume of gas cell " << vf_.min_alpha_cell
       << " (alpha = " << vf_.min_alpha << "); use a coarser gas mesh or the 'divided' void fraction";
     throw std::runtime_error(s.str());
   }
-  const ParticleArrays p = dem_.particles();
   if (!by_id_) {
     n_keys_ = p.n;
     cell_of_key_ = vf_.particle_cell;

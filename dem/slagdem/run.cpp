@@ -300,7 +300,7 @@ fs::path load_checkpoint(const std::string& dir_s, System& s, parallel::Domain& 
     s.neighbor_list().builds = v.builds;  // after the build, which counts itself
   }
   std::string name = ck->string();
-  parallel::Comm::world().broadcast(name);
+  comm.broadcast(name);
   return fs::path(name);
 }
 

@@ -46,8 +46,11 @@ BALANCE = re.compile(r"^Coupling: DEM step (\d+), particles received \(([^)]*)\)
                      r"gas received \(([^)]*)\) kg m/s")
 
 
+MPIRUN = os.environ.get("MPIRUN", "mpirun --oversubscribe")  # Allrun -np uses $MPIRUN
+
+
 def run(cmd, cwd, check=True):
-    env = dict(os.environ, SLAGDEM_FOAM=FOAM)
+    env = dict(os.environ, SLAGDEM_FOAM=FOAM, MPIRUN=MPIRUN)
     p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        stdin=subprocess.DEVNULL, env=env)
     if check and p.returncode != 0:
@@ -225,11 +228,7 @@ class Parallel(unittest.TestCase):
         ser = quick_case(regime, f"{regime}-serial", edit)
         par = quick_case(regime, f"{regime}-np2", edit)
         run([os.path.join(ser, "Allrun")], ser)
-        env_mpirun = os.environ.get("MPIRUN", "mpirun --oversubscribe")
-        p = subprocess.run([os.path.join(par, "Allrun"), "-np", "2"], cwd=par, stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL,
-                           env=dict(os.environ, SLAGDEM_FOAM=FOAM, MPIRUN=env_mpirun))
-        self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+        run([os.path.join(par, "Allrun"), "-np", "2"], par)
         with open(os.path.join(par, "log.slagdemFoam")) as f:
             self.assertIn("DEM and gas on 2 processes", f.read())
         self.assertTrue(os.path.isdir(os.path.join(par, "processor1", end)))
@@ -361,16 +360,12 @@ class Restart(unittest.TestCase):
         half = quick_case("sp-sw", f"restart-half-{tag}")
         for d in (full, half):
             set_control(d, endTime="1e-05", writeInterval="5e-06")
-        env = dict(os.environ, SLAGDEM_FOAM=FOAM, MPIRUN=os.environ.get("MPIRUN", "mpirun --oversubscribe"))
-        allrun = [os.path.join(full, "Allrun")] + (["-np", str(np)] if np > 1 else [])
-        p = subprocess.run(allrun, cwd=full, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        np_args = ["-np", str(np)] if np > 1 else []
+        run([os.path.join(full, "Allrun")] + np_args, full)
         set_control(half, endTime="5e-06")
-        allrun[0] = os.path.join(half, "Allrun")
-        p = subprocess.run(allrun, cwd=half, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+        run([os.path.join(half, "Allrun")] + np_args, half)
         set_control(half, endTime="1e-05")
-        cmd = [FOAM] if np == 1 else env["MPIRUN"].split() + ["-np", str(np), FOAM, "-parallel"]
+        cmd = [FOAM] if np == 1 else MPIRUN.split() + ["-np", str(np), FOAM, "-parallel"]
         p = run(cmd, half)
         self.assertIn("Continuing the DEM run folder", p.stdout)
         self.assertIn("from its checkpoint at DEM step 500", p.stdout)
