@@ -153,6 +153,10 @@ class Compare(unittest.TestCase):
                 self.assertIn(f"]({c})", md)
                 self.assertGreater(len(read_csv(os.path.join(self.report, c))), 0, c)
         self.assertIn("| metric | unit | nsp-nsw-slice | nsp-sw-slice |", md)
+        for run in self.runs.values():  # run folders as seen from the report's folder
+            rel = os.path.relpath(os.path.realpath(run), os.path.realpath(self.report))
+            self.assertTrue(rel.startswith(".."), rel)
+            self.assertIn(f"| `{rel}` |", md)
         for run in self.runs.values():  # compare analysed the runs, which had no analysis yet
             for name in ("analysis.json", "metrics.csv", "profiles.csv", "state.csv", "clusters.csv"):
                 self.assertTrue(os.path.isfile(os.path.join(run, "analysis", name)), name)

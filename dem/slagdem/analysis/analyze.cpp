@@ -790,19 +790,24 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
     fig_status = "not made (--no-plots)";
   }
 
-  // report.md
+  // report.md; run folders relative to the report's folder, so a report and its runs can be moved together
+  auto shown = [&out](const fs::path& dir) {
+    std::error_code ec;
+    const fs::path rel = fs::weakly_canonical(dir, ec).lexically_relative(fs::weakly_canonical(out, ec));
+    return ec || rel.empty() ? dir.string() : rel.string();
+  };
   std::string md = "# slagdem comparison report\n\n";
   md += "Made by `slagdem compare`. Every metric is defined in `tools/analysis/README.md` of the slagdem sources; lengths "
         "are in particle diameters d = 2R, s is the distance of a particle's centre from the cylinder wall.\n\n";
-  md += "## Runs\n\n| label | run folder | name | particles | analysed state (step, t/t*) |\n|---|---|---|---:|---|\n";
+  md += "## Runs\n\nRun folders relative to this report's folder.\n\n| label | run folder | name | particles | analysed state (step, t/t*) |\n|---|---|---|---:|---|\n";
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     const Metric* np = value_of(i, "particles");
     const Metric* st = value_of(i, "frame_step");
     const Metric* tt = value_of(i, "frame_t_over_tstar");
-    md += fmt::format("| {} | `{}` | {} | {} | {}, {} |\n", labels[i], dirs[i].string(), names[i], np ? fmt_value(*np) : "—",
+    md += fmt::format("| {} | `{}` | {} | {} | {}, {} |\n", labels[i], shown(dirs[i]), names[i], np ? fmt_value(*np) : "—",
                       st ? fmt_value(*st) : "—", tt ? fmt_value(*tt) : "—");
   }
-  md += fmt::format("\nReference run (K_ref): **{}** (`{}`), K_ref = max K = {:.6g} J.\n\n", ref_label, ref_dir.string(), k_ref);
+  md += fmt::format("\nReference run (K_ref): **{}** (`{}`), K_ref = max K = {:.6g} J.\n\n", ref_label, shown(ref_dir), k_ref);
   md += "## Metrics\n\nThe same numbers are in [metrics.csv](metrics.csv) (full precision, with each metric's description).\n\n";
   md += table;
   md += "\n## Figures\n\n";
