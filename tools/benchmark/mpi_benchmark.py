@@ -126,9 +126,13 @@ def report(args, states, runs, mach, started, total, command, independent=()):
                                                                        mach["kernel"]),
          "- %d steps per run, %d runs per process count and state, alternating; K > 1: `%s -np K`"
          % (args.steps, args.reps, args.mpirun), ""]
+    L.append("Speed-up of the loop three ways: the ratio of the median loop times, the median (and range) of the "
+             "ratios of the runs next to each other (rep r of one process against rep r of K: the two ran seconds "
+             "apart, under the same load, so this is the least sensitive to the host's drift), and best against best.\n")
     L.append("| state | processes | particle-steps/s (loop, median) | min | max | loop s (median) | speed-up (loop, "
-             "medians) | speed-up (loop, best of each) | process wall s (median) | speed-up (process wall, medians) |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|")
+             "medians) | speed-up (loop, paired runs: median, range) | speed-up (loop, best of each) | process wall s "
+             "(median) | speed-up (process wall, medians) |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in states:
         base = [r for r in runs if r["state"] == name and r["np"] == 1]
         for np in ranks:
@@ -138,8 +142,11 @@ def report(args, states, runs, mach, started, total, command, independent=()):
             sp = med([r["loop"] for r in base]) / med([r["loop"] for r in rs]) if base else float("nan")
             best = min(r["loop"] for r in base) / min(r["loop"] for r in rs) if base else float("nan")
             spw = med([r["wall"] for r in base]) / med([r["wall"] for r in rs]) if base else float("nan")
-            L.append("| %s | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
-                name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp, best,
+            one = {r["rep"]: r["loop"] for r in base}
+            paired = [one[r["rep"]] / r["loop"] for r in rs if r["rep"] in one]
+            pair_text = "%.2f (%.2f–%.2f)" % (med(paired), min(paired), max(paired)) if paired else "–"
+            L.append("| %s | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %s | %.2f | %.2f | %.2f |" % (
+                name, np, med(rates), min(rates), max(rates), med([r["loop"] for r in rs]), sp, pair_text, best,
                 med([r["wall"] for r in rs]), spw))
     L.append("")
     if independent:
