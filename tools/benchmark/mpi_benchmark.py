@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """slagdem on K processes against one: speed-up and load balance on the 60,500-particle states.
 
-  /usr/bin/python3 tools/benchmark/mpi_benchmark.py [--steps 3000] [--reps 3] [--ranks 1,2]
+  /usr/bin/python3 tools/benchmark/mpi_benchmark.py [--steps 10000] [--reps 7] [--ranks 1,2]
 
 Uses the states of benchmark.py (tools/benchmark/cache/: the full NSP-NSW case's insertion state
 and its state at t/t* = 100, built by benchmark.py when missing) and the same slagdem case
@@ -43,8 +43,8 @@ import benchmark  # noqa: E402  (states, the slagdem case, machine and load help
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--steps", type=int, default=3000)
-    p.add_argument("--reps", type=int, default=3)
+    p.add_argument("--steps", type=int, default=10000)
+    p.add_argument("--reps", type=int, default=7)
     p.add_argument("--ranks", default="1,2", help="process counts, comma separated (1 = plain slagdem, no mpirun)")
     p.add_argument("--states", default="insertion,wall-layer")
     p.add_argument("--slagdem", default=os.path.join(ROOT, "build", "dem", "slagdem"))
