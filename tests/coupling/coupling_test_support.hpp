@@ -66,6 +66,18 @@ inline double ref_beta(const std::string& law, double d, double w, double a, dou
   throw std::invalid_argument("ref_beta: " + law);
 }
 
+// The coupling's view of particles held in separate arrays.
+inline ParticleArrays particle_arrays(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                                      const std::vector<double>& r, const std::vector<double>& m) {
+  ParticleArrays p;
+  p.n = x.size();
+  p.x = x.data();
+  p.v = v.data();
+  p.radius = r.data();
+  p.mass = m.data();
+  return p;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Minimal DEM: per step the fluid force as a kick of the whole step, then the drift (no contacts).
 class KickDriftDem final : public DemStepper {
@@ -78,15 +90,7 @@ class KickDriftDem final : public DemStepper {
     r.push_back(ri);
     m.push_back(mi);
   }
-  ParticleArrays particles() const override {
-    ParticleArrays p;
-    p.n = x.size();
-    p.x = x.data();
-    p.v = v.data();
-    p.radius = r.data();
-    p.mass = m.data();
-    return p;
-  }
+  ParticleArrays particles() const override { return particle_arrays(x, v, r, m); }
   void step(double dt, FluidForce& fluid) override {
     f.resize(x.size());
     fluid.evaluate(particles(), dt, f.data());

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "coupling_test_support.hpp"
 #include "slagdem/coupling/void_fraction.hpp"
 
 namespace slagdem::coupling {
@@ -15,15 +16,7 @@ namespace {
 struct Cloud {
   std::vector<Vec3> x, v;
   std::vector<double> r, m;
-  ParticleArrays view() const {
-    ParticleArrays p;
-    p.n = x.size();
-    p.x = x.data();
-    p.v = v.data();
-    p.radius = r.data();
-    p.mass = m.data();
-    return p;
-  }
+  ParticleArrays view() const { return test::particle_arrays(x, v, r, m); }
   void add(const Vec3& xi, double ri) {
     x.push_back(xi);
     v.push_back(Vec3::Zero());
