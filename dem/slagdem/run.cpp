@@ -328,11 +328,7 @@ int restart_run(const std::string& dir_s, const RunOptions& opts) {
 
   Runner r(s, c, dir, opts, end);
   try {
-    r.at_root([&] {
-      r.resume_outputs(sch, end > s.step_count);
-      r.open_energy(false);
-    });
-    r.share_frames();
+    r.continue_outputs(sch, end > s.step_count);
   } catch (const io::OutputError& e) {
     return report_output_error(e, dir);
   }

@@ -105,13 +105,17 @@ class Runner {
     }
     sch.max_kinetic_energy = s_.kinetic_peak.energy;  // the peak over every step, kept by the system
     sch.max_kinetic_energy_time = s_.kinetic_peak.time;
-    if (k >= sch.next_energy || last) {
-      if (k >= sch.next_energy) sch.next_energy = k + c_.output.energy_every;
+    // a row when due, and at the last step unless it has one (a coupled run's last step: the row of
+    // its interval's end, before the kick, as at every interval)
+    const bool due = k >= sch.next_energy;
+    if (due || (last && energy_row_step_ != k)) {
+      if (due) sch.next_energy = k + c_.output.energy_every;
       const std::string row = io::energy_row(s_, d_.t_star);  // collective
       at_root([&] {
         energy_ << row;
         check_energy();
       });
+      energy_row_step_ = k;
     }
     if ((frame_steps_ > 0 && k >= sch.next_frame) || last) {
       if (frame_steps_ > 0 && k >= sch.next_frame) sch.next_frame = k + frame_steps_;
@@ -223,9 +227,27 @@ class Runner {
   // continues, the row and frame that only marked the end of the earlier segment (off the schedule), so
   // that the continued folder is the one of a run that never stopped. Rewrites the frame list and the
   // impacts of the checkpoint.
+  // Continuing the run folder from the checkpoint the system was loaded from (every process): the
+  // outputs after the checkpoint's step dropped, energy.csv opened for appending, the frames shared.
+  // `continuing`: steps follow (else the outputs of the checkpoint's step are all kept).
+  void continue_outputs(const io::OutputSchedule& sch, bool continuing) {
+    at_root([&] {
+      resume_outputs(sch, continuing);
+      open_energy(false);
+    });
+    share_frames();
+    energy_row_step_ = energy_row_kept(sch, continuing) ? s_.step_count : -1;
+  }
+
+  // whether energy.csv keeps its row of the checkpoint's step: a row that was due there (or every
+  // row, when no step follows); the extra row of a segment's last step goes
+  bool energy_row_kept(const io::OutputSchedule& sch, bool continuing) const {
+    return !continuing || sch.next_energy == s_.step_count + c_.output.energy_every;
+  }
+
   void resume_outputs(const io::OutputSchedule& sch, bool continuing) {
     const std::int64_t k = s_.step_count;
-    const bool energy_at_k = !continuing || sch.next_energy == k + c_.output.energy_every;
+    const bool energy_at_k = energy_row_kept(sch, continuing);
     const bool frame_at_k = !continuing || k == 0 || (frame_steps_ > 0 && sch.next_frame == k + frame_steps_);
     const fs::path ef = dir_ / "energy.csv";
     std::ifstream in(ef, std::ios::binary);
@@ -377,6 +399,7 @@ class Runner {
   NeighborList::Saved gathered_histories_;
   std::int64_t gathered_step_ = -1;
   std::ofstream energy_;
+  std::int64_t energy_row_step_ = -1;  // the step of the last row of energy.csv (known to every process)
   double wall_seconds_ = 0.0;
   std::int64_t steps_done_ = 0;
 };

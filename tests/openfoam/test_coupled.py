@@ -347,6 +347,21 @@ def set_control(d, **entries):
         f.write(text)
 
 
+def set_energy_every(d, n):
+    path = os.path.join(d, "dem.yaml")
+    with open(path) as f:
+        text = f.read()
+    new = re.sub(r"energy_every: [0-9]+", f"energy_every: {n}", text, count=1)
+    assert new != text
+    with open(path, "w") as f:
+        f.write(new)
+
+
+def energy_steps(d):
+    with open(os.path.join(d, "dem", "energy.csv")) as f:
+        return [int(line.split(",", 1)[0]) for line in f.read().splitlines()[1:]]
+
+
 class Restart(unittest.TestCase):
     """A coupled run continued from a gas write time (startFrom latestTime; the DEM from its checkpoint
     of that time) is the run that never stopped: 10 intervals straight against 5 + 5, every gas field
@@ -354,12 +369,14 @@ class Restart(unittest.TestCase):
     particles.pvd) byte for byte, on one process (here) and on two (Parallel.test_restart: the
     continuation on the decomposed case)."""
 
-    def runs(self, np):
-        tag = f"np{np}"
+    def runs(self, np, energy_every=None):
+        tag = f"np{np}" + (f"-e{energy_every}" if energy_every else "")
         full = quick_case("sp-sw", f"restart-full-{tag}")
         half = quick_case("sp-sw", f"restart-half-{tag}")
         for d in (full, half):
             set_control(d, endTime="1e-05", writeInterval="5e-06")
+            if energy_every:
+                set_energy_every(d, energy_every)
         np_args = ["-np", str(np)] if np > 1 else []
         run([os.path.join(full, "Allrun")] + np_args, full)
         set_control(half, endTime="5e-06")
@@ -381,9 +398,20 @@ class Restart(unittest.TestCase):
         for f in names + [os.path.join("particles", n) for n in frames]:
             with open(os.path.join(full, "dem", f), "rb") as a, open(os.path.join(half, "dem", f), "rb") as b:
                 self.assertEqual(a.read(), b.read(), f)
+        for d in (full, half):  # one row per step, the last one included
+            steps = energy_steps(d)
+            self.assertEqual(len(steps), len(set(steps)), f"{d}/dem/energy.csv repeats a step")
+            self.assertEqual(steps[-1], 1000)
+        return full
 
     def test_one_process(self):
         self.runs(1)
+
+    def test_energy_row_every_interval(self):
+        """energy_every = the coupling interval (as the slice cases have it): a row at every interval's
+        end, before its kick, and one only at the end of each segment too."""
+        full = self.runs(1, energy_every=100)
+        self.assertEqual(energy_steps(full), list(range(0, 1001, 100)))
 
     def test_dem_checkpoint_of_another_time(self):
         """The DEM folder's newest checkpoint is not at the gas's start time: stop, naming demOutput."""

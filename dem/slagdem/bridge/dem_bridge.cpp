@@ -190,11 +190,7 @@ std::unique_ptr<DemRun> DemRun::resume(const std::string& dir) {
   }
   m.make_runner(dir);
   try {
-    m.runner->at_root([&] {
-      m.runner->resume_outputs(m.sch, true);
-      m.runner->open_energy(false);
-    });
-    m.runner->share_frames();
+    m.runner->continue_outputs(m.sch, true);
     // the host writes a frame with every checkpoint (the gas's write times): the checkpoint's
     // frame, dropped above as the end of the earlier segment, belongs to the continued run
     m.runner->write_frame();
