@@ -5,8 +5,9 @@
 #   tools/coupled_job.sh
 # Runs go to runs/coupled/<regime>/ (a copy of the committed case, its DEM run folder dem/), the
 # report, figures and their CSVs to results/drag-vs-body-force/. Run it again after an
-# interruption: finished runs are kept, stopped ones continue from their last gas write time
-# (delete runs/coupled/ to start over, e.g. after changing a case).
+# interruption: finished runs are kept, stopped ones continue from their last gas write time, and
+# so do runs that ended before the committed case's endTime (after endTime was raised). Delete
+# runs/coupled/ to start over after any other change of a case.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -eq 0 ] || { echo "usage: tools/coupled_job.sh" >&2; exit 2; }
@@ -28,11 +29,15 @@ export WM_PROJECT_DIR FOAM_ETC SLAGDEM_FOAM
 mkdir -p runs/coupled results
 
 run_one() {
-  local r=$1 dir=runs/coupled/$1
-  if [ -f "$dir/dem/summary.json" ]; then
+  local r=$1 dir=runs/coupled/$1 case=cases/coupled/$1/slice end
+  end=$(awk '$1 == "endTime" { sub(";", "", $2); print $2 }' "$case/system/controlDict")
+  if [ -f "$dir/dem/summary.json" ] && [ -d "$dir/$end" ]; then
     echo "coupled_job: $r: finished earlier, kept ($dir)"
   elif [ -d "$dir/dem/checkpoints" ] && ls "$dir"/dem/checkpoints/*.ckpt >/dev/null 2>&1; then
-    echo "coupled_job: $r: continuing from its last gas write time"
+    # a stopped run, or one that ended before the committed case's endTime: on to that time
+    cp "$case/system/controlDict" "$dir/system/controlDict"
+    cp "$case/dem.yaml" "$dir/dem.yaml"
+    echo "coupled_job: $r: continuing from its last gas write time to t = $end s"
     (cd "$dir" && "$SLAGDEM_FOAM" >> log.slagdemFoam 2>&1) || { echo "coupled_job: $r failed: see $dir/log.slagdemFoam"; tail -5 "$dir/log.slagdemFoam"; return 1; }
   else
     rm -rf "$dir"

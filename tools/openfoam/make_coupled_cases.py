@@ -31,8 +31,8 @@ UTHETA = 6.0
 VARIANTS = {
     # a few coupling intervals: CI
     "quick": {"interval": 100, "drag": 10, "intervals": 5, "write_every": 5, "void": "divided"},
-    # research: 3e6 DEM steps (30 ms) in 3000 gas steps of 1e-5 s
-    "slice": {"interval": 1000, "drag": 1000, "intervals": 3000, "write_every": 300, "void": "centre"},
+    # research: 9e6 DEM steps (90 ms) in 9000 gas steps of 1e-5 s
+    "slice": {"interval": 1000, "drag": 1000, "intervals": 9000, "write_every": 300, "void": "centre"},
 }
 
 ALLRUN = """#!/bin/sh

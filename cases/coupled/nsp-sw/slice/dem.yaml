@@ -25,6 +25,6 @@ particles:
     radius: 0.005              # m, R_ins
     seed: 1
 body_force: {type: none}   # the swirling gas drives the particles
-time: {dt: 1e-08, steps: 3000000}   # the gas run (endTime) decides
+time: {dt: 1e-08, steps: 9000000}   # the gas run (endTime) decides
 output: {energy_every: 1000, frame_every_tstar: 0, checkpoint_every_tstar: 0}   # no t* without a body force: frames at the start and end, checkpoints at the gas write times
 neighbor: {skin: 5.0e-5, sort_every: 20}
