@@ -222,11 +222,6 @@ class Runner {
     else std::cerr << line << "\n";
   }
 
-  // Restart: brings the folder back to the checkpoint. Drops the energy rows and frames written after
-  // it (a run stopped between checkpoints; an unfinished last line of a killed run), and, when the run
-  // continues, the row and frame that only marked the end of the earlier segment (off the schedule), so
-  // that the continued folder is the one of a run that never stopped. Rewrites the frame list and the
-  // impacts of the checkpoint.
   // Continuing the run folder from the checkpoint the system was loaded from (every process): the
   // outputs after the checkpoint's step dropped, energy.csv opened for appending, the frames shared.
   // `continuing`: steps follow (else the outputs of the checkpoint's step are all kept).
@@ -245,6 +240,11 @@ class Runner {
     return !continuing || sch.next_energy == s_.step_count + c_.output.energy_every;
   }
 
+  // Restart: brings the folder back to the checkpoint. Drops the energy rows and frames written after
+  // it (a run stopped between checkpoints; an unfinished last line of a killed run), and, when the run
+  // continues, the row and frame that only marked the end of the earlier segment (off the schedule), so
+  // that the continued folder is the one of a run that never stopped. Rewrites the frame list and the
+  // impacts of the checkpoint.
   void resume_outputs(const io::OutputSchedule& sch, bool continuing) {
     const std::int64_t k = s_.step_count;
     const bool energy_at_k = energy_row_kept(sch, continuing);
