@@ -28,10 +28,16 @@ SLAGDEM_FOAM=$PWD/build/solver/slagdemFoam
 export WM_PROJECT_DIR FOAM_ETC SLAGDEM_FOAM
 mkdir -p runs/coupled results
 
+# the committed case's endTime, as the name of its time folder
+end_time() { awk '$1 == "endTime" { sub(";", "", $2); print $2 }' "cases/coupled/$1/slice/system/controlDict"; }
+# a run that reached the committed case's endTime
+finished() { [ -f "runs/coupled/$1/dem/summary.json" ] && [ -d "runs/coupled/$1/$(end_time "$1")" ]; }
+export -f end_time finished
+
 run_one() {
   local r=$1 dir=runs/coupled/$1 case=cases/coupled/$1/slice end
-  end=$(awk '$1 == "endTime" { sub(";", "", $2); print $2 }' "$case/system/controlDict")
-  if [ -f "$dir/dem/summary.json" ] && [ -d "$dir/$end" ]; then
+  end=$(end_time "$r")
+  if finished "$r"; then
     echo "coupled_job: $r: finished earlier, kept ($dir)"
   elif [ -d "$dir/dem/checkpoints" ] && ls "$dir"/dem/checkpoints/*.ckpt >/dev/null 2>&1; then
     # a stopped run, or one that ended before the committed case's endTime: on to that time
@@ -55,7 +61,7 @@ echo "coupled_job: the four coupled runs took $(( $(date +%s) - start )) s"
 dirs=(); labels=()
 for r in "${REGIMES[@]}"; do dirs+=("runs/body-force/$r-slice"); labels+=("${r^^} body force"); done
 for r in "${REGIMES[@]}"; do
-  if [ -f "runs/coupled/$r/dem/summary.json" ]; then dirs+=("runs/coupled/$r/dem"); labels+=("${r^^} drag")
+  if finished "$r"; then dirs+=("runs/coupled/$r/dem"); labels+=("${r^^} drag")
   else echo "coupled_job: $r did not finish (see runs/coupled/$r); left out of the figures" >&2; status=1; fi
 done
 "$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out results/drag-vs-body-force
