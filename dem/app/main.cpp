@@ -10,12 +10,14 @@
 
 #include "slagdem/analysis/analyze.hpp"
 #include "slagdem/case.hpp"
+#include "slagdem/errors.hpp"
 #include "slagdem/insertion.hpp"
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
 #include "slagdem/parallel/collective.hpp"
 #include "slagdem/parallel/comm.hpp"
-#include "slagdem/run.hpp"
+#include "slagdem/run/commands.hpp"
+#include "slagdem/run/run.hpp"
 #include "slagdem/sweep/sweep.hpp"
 #include "slagdem/system.hpp"
 
@@ -220,20 +222,10 @@ int slagdem_main(int argc, char** argv) {
       cmp.equilibrium = eq_opts;
       return slagdem::analysis::compare_command(cmp_dirs, cmp);
     }
-  } catch (const slagdem::io::InputError& e) {
-    return fail(2, std::string("slagdem: error: ") + e.what() + "\n");
-  } catch (const slagdem::InsertionError& e) {
-    return fail(2, std::string("slagdem: error: ") + e.what() + "\n");
-  } catch (const slagdem::SimulationError& e) {
-    return fail(3, std::string("slagdem: physical fault: ") + e.what() + "\n");
-  } catch (const slagdem::io::OutputError& e) {
-    return fail(4, std::string("slagdem: error: ") + e.what() + "\n");
-  } catch (const std::bad_alloc&) {
-    return fail(1, "slagdem: error: out of memory: the case needs more memory than this machine gives (many particles, "
-                   "or a domain with very many neighbour cells: domain.cylinder_radius and the height against "
-                   "particles.radius + neighbor.skin)\n");
-  } catch (const std::exception& e) {
-    return fail(1, std::string("slagdem: error: ") + e.what() + "\n");
+  } catch (...) {  // the exit status and the message's first words: slagdem/errors.hpp
+    std::string message;
+    const slagdem::ErrorKind kind = slagdem::classify(std::current_exception(), message);
+    return fail(slagdem::exit_status(kind), slagdem::error_line(kind, message));
   }
   return 0;
 }

@@ -6,15 +6,10 @@
 #include <string>
 
 #include "slagdem/case.hpp"
+#include "slagdem/errors.hpp"
 #include "slagdem/particles.hpp"
 
 namespace slagdem {
-
-// Raised when the requested particles cannot all be placed; says how many fit.
-struct InsertionError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-  std::int64_t placed = 0;
-};
 
 // Exactly c.particles.count non-overlapping spheres at rest, centres uniform in the cylinder of
 // radius R_ins - R about the axis (spheres wholly inside R_ins) and in the case's z range

@@ -11,6 +11,7 @@
 
 #include "slagdem/case.hpp"
 #include "slagdem/contact/pair_coeffs.hpp"
+#include "slagdem/errors.hpp"
 #include "slagdem/neighbor.hpp"
 #include "slagdem/particles.hpp"
 
@@ -19,11 +20,6 @@ namespace slagdem {
 namespace parallel {
 class Domain;
 }
-
-// A physical fault that stops a run (excessive overlap, NaN, a particle leaving the domain).
-struct SimulationError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct Energies {
   double translational = 0.0;  // sum 1/2 m v^2 [J]

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
@@ -110,16 +110,19 @@ std::string hist_csv(const Histogram& h) {
   return o;
 }
 
-// run name: summary.json "name", else the case name, else the folder name
-std::string summary_field(const fs::path& dir, const std::string& key) {
-  const fs::path p = dir / "summary.json";
-  if (!fs::is_regular_file(p)) return "";
-  try {
-    const YAML::Node n = YAML::LoadFile(p.string());
-    if (n[key]) return n[key].as<std::string>();
-  } catch (const std::exception&) {
-  }
-  return "";
+// summary.json of a run folder; an empty object when the file is absent or not JSON
+nlohmann::json read_summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return nlohmann::json::object();
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() ? j : nlohmann::json::object();
+}
+
+// run name: summary.json "name" ("" without one; the callers fall back on the case name, the folder name)
+std::string summary_name(const fs::path& dir) {
+  const nlohmann::json j = read_summary(dir);
+  const auto it = j.find("name");
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 Case read_run_case(const fs::path& dir) {
@@ -293,7 +296,7 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   const Derived dv = derive(r.config);
   r.t_star = dv.t_star;
   r.dt = r.config.time.dt;
-  r.name = summary_field(dir, "name");
+  r.name = summary_name(dir);
   if (r.name.empty()) r.name = r.config.name;
 
   const fs::path fsp = dir / "final_state.csv";
@@ -310,9 +313,9 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   }
   if (use.kind == FrameChoice::Kind::final_state) {
     r.snap = read_final_state(fsp.string(), r.config);
-    const std::string steps = summary_field(dir, "steps"), time = summary_field(dir, "time");
-    if (!steps.empty()) r.snap.step = std::stoll(steps);
-    if (!time.empty()) r.snap.time = std::stod(time);
+    const nlohmann::json sj = read_summary(dir);
+    if (const auto st = sj.find("steps"); st != sj.end() && st->is_number_integer()) r.snap.step = st->get<std::int64_t>();
+    if (const auto t = sj.find("time"); t != sj.end() && t->is_number()) r.snap.time = t->get<double>();
   } else {
     const std::vector<FrameRef> frames = list_frames(dir_s, r.dt);
     const FrameRef f = nearest_frame(frames, use.value, use.kind == FrameChoice::Kind::step, r.t_star, dir_s);
@@ -652,7 +655,7 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
       write_analysis(r, (d / "analysis").string());
     }
     metrics.push_back(read_metrics_csv((d / "analysis" / "metrics.csv").string()));
-    std::string nm = summary_field(d, "name");
+    std::string nm = summary_name(d);
     names.push_back(nm.empty() ? d.filename().string() : nm);
   }
   std::vector<std::string> labels = o.labels.empty() ? names : o.labels;
@@ -690,7 +693,7 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
       }
       if (ref_dir.empty()) {
         ref_dir = p;
-        const std::string nm = summary_field(p, "name");
+        const std::string nm = summary_name(p);
         ref_label = nm.empty() ? p.filename().string() : nm;
       }
     }

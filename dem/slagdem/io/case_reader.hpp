@@ -70,13 +70,12 @@
 #include <vector>
 
 #include "slagdem/case.hpp"
+#include "slagdem/errors.hpp"
 
 namespace slagdem::io {
 
-// Thrown for any invalid input. what() is the full message. Callers print it and exit with status 2.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Thrown for any invalid input (slagdem/errors.hpp). what() is the full message.
+using slagdem::InputError;
 
 // Read the case file at `path`, apply `overrides`, validate every key, fill defaults.
 // case.source_path = path. Reads only (the particle file's existence is checked); writes nothing.

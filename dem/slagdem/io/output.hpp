@@ -12,17 +12,15 @@
 #include <vector>
 
 #include "slagdem/case.hpp"
+#include "slagdem/errors.hpp"
 #include "slagdem/system.hpp"
 
 namespace slagdem::io {
 
 namespace fs = std::filesystem;
 
-// An output that could not be written (disk full, folder removed or not writable); what() names the
-// file and the system's reason. The command exits with status 4.
-struct OutputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// An output that could not be written (slagdem/errors.hpp): the command exits with status 4.
+using slagdem::OutputError;
 
 // A file written through `path.tmp` (in 64 KiB pieces) and made durable by commit(): fsync,
 // rename, fsync of the folder, so that `path` is either the old file or the complete new one,

@@ -12,11 +12,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "slagdem/insertion.hpp"
-#include "slagdem/io/case_reader.hpp"
-#include "slagdem/io/output.hpp"
+#include "slagdem/errors.hpp"
 #include "slagdem/parallel/comm.hpp"
-#include "slagdem/system.hpp"
 
 namespace slagdem::parallel {
 
@@ -25,12 +22,11 @@ bool error_is_collective();
 
 namespace detail {
 void set_collective_error(bool v);
-int error_kind(const std::exception_ptr& e, std::string& message);
-[[noreturn]] void throw_kind(int kind, const std::string& message);
 }  // namespace detail
 
 // Runs f (on every process, or with root_only on the root only). If it throws on any process,
-// every process throws the error (type and message) of the lowest process where it failed.
+// every process throws the error (kind and message, slagdem/errors.hpp) of the lowest process where
+// it failed.
 template <class F>
 void collective(const Comm& comm, F&& f, bool root_only = false) {
   if (!comm.parallel()) {
@@ -43,7 +39,7 @@ void collective(const Comm& comm, F&& f, bool root_only = false) {
     try {
       f();
     } catch (...) {
-      kind = detail::error_kind(std::current_exception(), message);
+      kind = static_cast<int>(classify(std::current_exception(), message));
     }
   }
   const double mine = kind;
@@ -55,7 +51,7 @@ void collective(const Comm& comm, F&& f, bool root_only = false) {
   kind = static_cast<int>(all[static_cast<std::size_t>(from)]);
   comm.broadcast(message, from);
   detail::set_collective_error(true);
-  detail::throw_kind(kind, message);
+  throw_error(static_cast<ErrorKind>(kind), message);
 }
 
 // The root's value of a trivially copyable object on every process.
