@@ -1,5 +1,5 @@
 // A slagdem case: everything a run needs, with every default filled in.
-// The YAML keys of a case file map one to one onto these fields (README: "Case-file reference").
+// The YAML keys map onto these fields by the key table (io/case_keys.cpp); the initialisers are the defaults.
 #pragma once
 
 #include <cstdint>

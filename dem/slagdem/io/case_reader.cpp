@@ -1,5 +1,5 @@
-// Case-file reader, validator, `--set` overrides and resolved-YAML writer (see case_reader.hpp
-// for every key, its unit, default and allowed range; README: Case files, Outputs for the contract).
+// Case-file reader, validator, `--set` overrides and resolved-YAML writer, all driven by the key
+// table (case_keys.cpp: every key, its place in the Case, unit and rule; case_reader.hpp: the contract).
 #include "slagdem/io/case_reader.hpp"
 
 #include <fmt/format.h>
@@ -12,15 +12,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 
-#include "slagdem/contact/registry.hpp"
+#include "slagdem/io/case_keys.hpp"
 
 namespace slagdem::io {
 namespace {
@@ -174,21 +175,6 @@ class Reader {
 };
 
 // ---------------------------------------------------------------- typed values
-
-struct Range {
-  double lo = -inf, hi = inf;
-  bool lo_open = false, hi_open = false;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  std::string text() const {
-    if (hi == inf) return lo == -inf ? "" : fmt::format(" {} {}", lo_open ? ">" : ">=", lo);
-    return fmt::format(" in {}{}, {}{}", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
-  }
-};
-const Range any_number{};
-const Range positive{0.0, inf, true, false};
-const Range non_negative{0.0, inf, false, false};
 
 // Rule: numbers are plain finite scalars within their range.
 // `at` positions the messages: the value, or its key when the value is empty.
@@ -352,91 +338,191 @@ std::string resolve_path(const std::string& raw, const std::string& case_file) {
   return (ec ? p : abs).lexically_normal().string();
 }
 
+// The valid keys of a section of the key table, in table order.
+Keys names_in(std::string_view section) {
+  Keys out;
+  for (const Key* k : keys_in(section)) out.push_back(k->name());
+  return out;
+}
+
+template <class T>
+constexpr bool is_optional = false;
+template <class T>
+constexpr bool is_optional<std::optional<T>> = true;
+
+// Reads every key of the key table (case_keys.cpp) into a Case, in table order: each section's
+// valid keys and each key's own rule come from its row. Keeps the sections, for the rules across
+// keys that follow (their messages point at the keys).
+class TableReader {
+ public:
+  TableReader(const Reader& r, const YAML::Node& root, Case& c) : r_(r), c_(c) {
+    const Section& top = sections_.emplace("", Section(r, &root, root, "", "at the top level", names_in(""))).first->second;
+    read(top, "");
+  }
+
+  // The section at `path` of the table ("" = the top level).
+  const Section& section(std::string_view path) const { return sections_.find(path)->second; }
+
+ private:
+  // The keys of the table's `section` in the map `s`; `entry`: the index of a collection's entry.
+  void read(const Section& s, std::string_view section, std::size_t entry = 0) {
+    for (const Key* k : keys_in(section)) {
+      switch (k->kind) {
+        case Kind::section: {
+          const Section& sub = sections_.emplace(std::string(k->path), s.section(k->name(), names_in(k->path))).first->second;
+          read(sub, k->path);
+          break;
+        }
+        case Kind::materials: read_materials(s, *k); break;
+        case Kind::entries: read_interactions(s, *k); break;
+        case Kind::pair: break;  // an entry's name: read with the entry
+        default: std::visit([&](const auto& place) { read_key(s, *k, place, entry); }, k->place);
+      }
+    }
+  }
+
+  std::string materials_list() const {
+    std::vector<std::string> names;
+    for (const auto& m : c_.materials) names.push_back(m.name);
+    return "materials: " + join(names);
+  }
+
+  // One key by its row: absent -> the value in the Case stays (its default).
+  template <class P>
+  void read_key(const Section& s, const Key& k, const P& place, std::size_t entry) {
+    const std::string_view key = k.name();
+    if constexpr (std::is_same_v<P, NamedAccess>) {  // an enum, by name
+      place.set(c_, entry, s.choice(key, std::string(place.get(c_, entry)), k.choices));
+    } else if constexpr (!std::is_same_v<P, std::monostate> && !std::is_same_v<P, Entries>) {
+      auto& v = place.ref(c_, entry);
+      using T = std::remove_cvref_t<decltype(v)>;
+      if constexpr (std::is_same_v<T, double>) {
+        v = k.required ? s.required(key, k.range, k.unit == "-" ? std::string(k.doc) : fmt::format("{} in {}", k.doc, k.unit))
+                       : s.number(key, v, k.range);
+      } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+        v = s.opt_number(key, k.range);
+      } else if constexpr (is_optional<T>) {
+        v = s.opt_integer<typename T::value_type>(key, static_cast<typename T::value_type>(k.min));
+      } else if constexpr (std::is_integral_v<T>) {
+        v = s.integer<T>(key, v, static_cast<T>(k.min));
+      } else if (k.kind == Kind::text) {  // Rule: a text is not empty.
+        v = s.text(key, v, fmt::format("a non-empty {}", key));
+        if (v.empty()) r_.fail(s.at(key), s.sub(key), fmt::format("empty {}", key), fmt::format("give a non-empty {}", key));
+      } else if (k.kind == Kind::choice) {
+        v = s.choice(key, v, k.choices);
+      } else if (k.kind == Kind::material) {  // Rule: a referenced material must be defined.
+        v = s.text(key, v, materials_list());
+        if (c_.material_index(v) < 0)
+          r_.fail(s.at(key), s.sub(key), fmt::format("'{}' is not a defined material", v), materials_list());
+      } else if (k.kind == Kind::path) {  // relative to the case file's folder; stored absolute
+        if (const std::string raw = s.text(key, "", "a file path"); !raw.empty()) v = resolve_path(raw, r_.file());
+      }
+    }
+  }
+
+  // materials: a non-empty map name -> the keys of materials.<name>
+  void read_materials(const Section& top, const Key& k) {
+    const std::string entry = entry_path(k);
+    const std::string mats_allowed = fmt::format("a map of material name -> {{{}}}", join(names_in(entry)));
+    const YAML::Node* mats = top.find(k.path);
+    if (!mats) top.missing(k.path, "give " + mats_allowed);
+    if (!mats->IsMap() || mats->size() == 0)
+      r_.fail(top.at(k.path), top.sub(k.path),
+              fmt::format("expected {}, got {}", mats_allowed, mats->IsMap() ? "an empty map" : describe(*mats)),
+              "define at least one material");
+    for (auto it = mats->begin(); it != mats->end(); ++it) {
+      const YAML::Node key = it->first, v = it->second;
+      const std::string name = key.IsScalar() ? key.Scalar() : std::string();
+      const std::string path = fmt::format("{}.{}", k.path, name);
+      if (!valid_material_name(name))
+        r_.fail(key, path, fmt::format("invalid material name '{}'", name),
+                "material names may contain only letters, digits and '_' (no '-': it joins the two names of a pair, "
+                "as in particle-wall)");
+      if (c_.material_index(name) >= 0)
+        r_.fail(key, path, fmt::format("material '{}' repeated", name), "define each material once");
+      const Section m(r_, &v, key, path, fmt::format("in '{}'", path), names_in(entry));
+      c_.materials.push_back(Material{.name = name});
+      read(m, entry, c_.materials.size() - 1);
+    }
+  }
+
+  // interactions: a list of entries, each named by its pair A-B of defined materials; symmetric,
+  // each pair once
+  void read_interactions(const Section& top, const Key& k) {
+    const std::string entry = entry_path(k);
+    std::vector<std::string> shown;  // "pair: A-B, restitution, ..."
+    for (const Key* e : keys_in(entry))
+      shown.push_back(e->kind == Kind::pair ? fmt::format("{}: {}", e->name(), e->unit) : std::string(e->name()));
+    const std::string int_keys_text = join(shown);
+    const std::string mats_list = materials_list();
+    const YAML::Node* ints = top.find(k.path);
+    if (!ints) top.missing(k.path, fmt::format("give a list of entries {{{}}}", int_keys_text));
+    if (!ints->IsSequence())
+      r_.fail(top.at(k.path), top.sub(k.path), fmt::format("expected a list of pair entries, got {}", describe(*ints)),
+              fmt::format("write one '- {{{}}}' line per pair", int_keys_text));
+    std::vector<std::pair<YAML::Node, std::string>> pair_nodes;  // for the repeated-pair message
+    std::size_t index = 0;
+    for (auto it = ints->begin(); it != ints->end(); ++it, ++index) {
+      const YAML::Node e = *it;
+      const auto pair_node = find_key(e, "pair");
+      const std::string written = pair_node && pair_node->IsScalar() ? pair_node->Scalar() : std::string();
+      const std::string idx = fmt::format("{}[{}]", k.path, index);
+      const Section s(r_, &e, e, written.empty() ? idx : fmt::format("{}.{}", k.path, written),
+                      written.empty() ? "in " + idx : fmt::format("in {} (pair {})", idx, written), names_in(entry));
+      const YAML::Node* pn = s.find("pair");
+      if (!pn) s.missing("pair", "each entry names its two materials, e.g. pair: particle-wall; " + mats_list);
+      const std::string pair = as_text(r_, *pn, s.at("pair"), s.sub("pair"), "a pair name A-B; " + mats_list);
+      const auto ab = split_pair(pair);
+      if (!ab)
+        r_.fail(*pn, s.sub("pair"), fmt::format("pair '{}' is not of the form A-B", pair),
+                "write two material names joined by '-', e.g. particle-wall; " + mats_list);
+      for (const auto& m : {ab->first, ab->second})
+        if (c_.material_index(m) < 0)
+          r_.fail(*pn, s.sub("pair"), fmt::format("pair '{}' names the undefined material '{}'", pair, m), mats_list);
+      for (const auto& [prev_node, prev_path] : pair_nodes) {
+        const auto prev = split_pair(prev_node.Scalar());
+        if ((prev->first == ab->first && prev->second == ab->second) || (prev->first == ab->second && prev->second == ab->first))
+          r_.fail(*pn, s.sub("pair"), fmt::format("pair '{}' repeated (first at {})", pair, r_.where(prev_node, prev_path)),
+                  "each pair of materials appears once; the table is symmetric, B-A is the same pair as A-B");
+      }
+      pair_nodes.emplace_back(*pn, s.sub("pair"));
+      c_.interactions.push_back(Interaction{.material_a = ab->first, .material_b = ab->second});
+      read(s, entry, c_.interactions.size() - 1);
+    }
+  }
+
+  const Reader& r_;
+  Case& c_;
+  std::map<std::string, Section, std::less<>> sections_;
+};
+
+// The keys by the table, then the rules across keys.
 Case read_tree(const Reader& r, const YAML::Node& root) {
   Case c;
-  const Section top(r, &root, root, "", "at the top level",
-                    {"name", "domain", "materials", "interactions", "models", "particles", "wall_material",
-                     "body_force", "time", "output", "neighbor", "guards"});
+  const TableReader t(r, root, c);
+  const Section &top = t.section(""), &ds = t.section("domain"), &ps = t.section("particles"),
+                &is = t.section("particles.insertion"), &bs = t.section("body_force"), &ts = t.section("time"),
+                &os = t.section("output");
+  const Domain& D = c.domain;
+  Insertion& I = c.particles.insertion;
+  const double R = c.particles.radius;
 
-  c.name = top.text("name", c.name, "a non-empty name");
-  if (c.name.empty()) r.fail(top.at("name"), "name", "empty name", "give a non-empty name");
-
-  // domain: sizes > 0, z_max > z_min
-  const Section ds = top.section("domain", {"cylinder_radius", "z_min", "z_max", "z_boundary"});
-  Domain& D = c.domain;
-  D.cylinder_radius = ds.number("cylinder_radius", D.cylinder_radius, positive);
-  D.z_min = ds.number("z_min", D.z_min, any_number);
-  D.z_max = ds.number("z_max", D.z_max, any_number);
+  // domain: z_max > z_min
   if (!(D.z_max > D.z_min))
     r.fail(ds.at("z_max"), ds.sub("z_max"), fmt::format("z_max {} is not above z_min {}", D.z_max, D.z_min),
            "z_max must be > z_min");
-  D.z_boundary = ds.choice("z_boundary", "periodic", std::array<std::string_view, 2>{"periodic", "walls"}) == "walls"
-                     ? ZBoundary::walls
-                     : ZBoundary::periodic;
 
-  // materials: a non-empty map name -> properties, all three required
-  const std::string mats_allowed = "a map of material name -> {density, youngs_modulus, poisson_ratio}";
-  const YAML::Node* mats = top.find("materials");
-  if (!mats) top.missing("materials", "give " + mats_allowed);
-  if (!mats->IsMap() || mats->size() == 0)
-    r.fail(top.at("materials"), "materials", fmt::format("expected {}, got {}", mats_allowed, mats->IsMap() ? "an empty map" : describe(*mats)),
-           "define at least one material");
-  for (auto it = mats->begin(); it != mats->end(); ++it) {
-    const YAML::Node k = it->first, v = it->second;
-    const std::string name = k.IsScalar() ? k.Scalar() : std::string();
-    const std::string path = "materials." + name;
-    if (!valid_material_name(name))
-      r.fail(k, path, fmt::format("invalid material name '{}'", name),
-             "material names may contain only letters, digits and '_' (no '-': it joins the two names of a pair, "
-             "as in particle-wall)");
-    if (c.material_index(name) >= 0) r.fail(k, path, fmt::format("material '{}' repeated", name), "define each material once");
-    const Section m(r, &v, k, path, fmt::format("in '{}'", path), {"density", "youngs_modulus", "poisson_ratio"});
-    Material mat;
-    mat.name = name;
-    mat.density = m.required("density", positive, "the density in kg/m^3");
-    mat.youngs_modulus = m.required("youngs_modulus", positive, "Young's modulus in Pa");
-    mat.poisson_ratio = m.required("poisson_ratio", Range{-1.0, 0.5, true, true}, "the Poisson ratio");
-    c.materials.push_back(mat);
-  }
-  std::vector<std::string> names;
-  for (const auto& m : c.materials) names.push_back(m.name);
-  const std::string mats_list = "materials: " + join(names);
-  // Rule: a referenced material must be defined.
-  auto check_material = [&](const Section& s, std::string_view key, const std::string& name) {
-    if (c.material_index(name) < 0)
-      r.fail(s.at(key), s.sub(key), fmt::format("'{}' is not a defined material", name), mats_list);
-  };
-
-  // particles and insertion
-  const Section ps = top.section("particles", {"count", "radius", "material", "insertion"});
-  const Section is = ps.section("insertion", {"type", "radius", "seed", "max_attempts_per_particle", "path"});
-  Insertion& I = c.particles.insertion;
-  I.type = is.choice("type", "random_cylinder", std::array<std::string_view, 2>{"random_cylinder", "file"}) == "file"
-               ? InsertionType::file
-               : InsertionType::random_cylinder;
-  I.radius = is.number("radius", I.radius, positive);
-  I.seed = is.integer<std::uint64_t>("seed", I.seed, 0);
-  I.max_attempts_per_particle = is.integer<int>("max_attempts_per_particle", I.max_attempts_per_particle, 1);
-  if (const std::string raw = is.text("path", "", "a file path"); !raw.empty()) I.path = resolve_path(raw, r.file());
+  // insertion from a file: the file exists; count omitted -> -1 (the file decides)
   if (I.type == InsertionType::file) {
     if (I.path.empty()) is.missing("path", "insertion type file needs the particle CSV's path (relative to the case file)");
     std::error_code ec;
     if (!fs::is_regular_file(I.path, ec))
       r.fail(is.at("path"), is.sub("path"), fmt::format("particle file '{}' not found", I.path),
              "give an existing CSV file; a relative path is relative to the case file's folder");
+    if (!ps.find("count")) c.particles.count = -1;
   }
-  // count: >= 1; omitted with insertion from a file -> -1 (the file decides)
-  c.particles.count = ps.integer<std::int64_t>("count", I.type == InsertionType::file ? -1 : c.particles.count, 1);
-  const YAML::Node* rad = ps.find("radius");
-  if (!rad) ps.missing("radius", "give the particle radius in m (a number > 0)");
-  c.particles.radius = as_number(r, *rad, ps.at("radius"), ps.sub("radius"), positive);
-  const double R = c.particles.radius;
-  c.particles.material = ps.text("material", c.particles.material, mats_list);
-  check_material(ps, "material", c.particles.material);
-  c.wall_material = top.text("wall_material", c.wall_material, mats_list);
-  check_material(top, "wall_material", c.wall_material);
 
-  // geometry cross-checks
+  // geometry
   if (!(R < D.cylinder_radius))
     r.fail(ps.at("radius"), ps.sub("radius"), fmt::format("particle radius {} does not fit in the cylinder (radius {})", R, D.cylinder_radius),
            "must be < domain.cylinder_radius");
@@ -451,49 +537,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
            fmt::format("insertion radius {} + particle radius {} exceeds the cylinder radius {}", I.radius, R, D.cylinder_radius),
            "need particles.insertion.radius + particles.radius <= domain.cylinder_radius");
 
-  // interactions: a list of pair entries; symmetric; each pair once; the pairs in use required
-  const std::string int_keys_text = "pair: A-B, restitution, friction, rolling_friction, cohesion_energy_density";
-  const YAML::Node* ints = top.find("interactions");
-  if (!ints) top.missing("interactions", fmt::format("give a list of entries {{{}}}", int_keys_text));
-  if (!ints->IsSequence())
-    r.fail(top.at("interactions"), "interactions", fmt::format("expected a list of pair entries, got {}", describe(*ints)),
-           fmt::format("write one '- {{{}}}' line per pair", int_keys_text));
-  std::vector<std::pair<YAML::Node, std::string>> pair_nodes;  // for the repeated-pair message
-  std::size_t index = 0;
-  for (auto it = ints->begin(); it != ints->end(); ++it, ++index) {
-    const YAML::Node e = *it;
-    const auto pair_node = find_key(e, "pair");
-    const std::string written = pair_node && pair_node->IsScalar() ? pair_node->Scalar() : std::string();
-    const std::string idx = fmt::format("interactions[{}]", index);
-    const Section s(r, &e, e, written.empty() ? idx : "interactions." + written,
-                    written.empty() ? "in " + idx : fmt::format("in {} (pair {})", idx, written),
-                    {"pair", "restitution", "friction", "rolling_friction", "cohesion_energy_density"});
-    const YAML::Node* pn = s.find("pair");
-    if (!pn) s.missing("pair", "each entry names its two materials, e.g. pair: particle-wall; " + mats_list);
-    const std::string pair = as_text(r, *pn, s.at("pair"), s.sub("pair"), "a pair name A-B; " + mats_list);
-    const auto ab = split_pair(pair);
-    if (!ab)
-      r.fail(*pn, s.sub("pair"), fmt::format("pair '{}' is not of the form A-B", pair),
-             "write two material names joined by '-', e.g. particle-wall; " + mats_list);
-    for (const auto& m : {ab->first, ab->second})
-      if (c.material_index(m) < 0)
-        r.fail(*pn, s.sub("pair"), fmt::format("pair '{}' names the undefined material '{}'", pair, m), mats_list);
-    for (const auto& [prev_node, prev_path] : pair_nodes) {
-      const auto prev = split_pair(prev_node.Scalar());
-      if ((prev->first == ab->first && prev->second == ab->second) || (prev->first == ab->second && prev->second == ab->first))
-        r.fail(*pn, s.sub("pair"), fmt::format("pair '{}' repeated (first at {})", pair, r.where(prev_node, prev_path)),
-               "each pair of materials appears once; the table is symmetric, B-A is the same pair as A-B");
-    }
-    pair_nodes.emplace_back(*pn, s.sub("pair"));
-    Interaction in;
-    in.material_a = ab->first;
-    in.material_b = ab->second;
-    in.restitution = s.required("restitution", Range{0.0, 1.0, true, false}, "the coefficient of restitution");
-    in.friction = s.required("friction", non_negative, "the sliding friction coefficient");
-    in.rolling_friction = s.number("rolling_friction", 0.0, non_negative);
-    in.cohesion_energy_density = s.number("cohesion_energy_density", 0.0, non_negative);
-    c.interactions.push_back(in);
-  }
+  // interactions: the pairs in use are required
   const std::string& pm = c.particles.material;
   const std::string& wm = c.wall_material;
   for (const auto& need : {std::pair{pm, pm}, std::pair{pm, wm}}) {
@@ -508,21 +552,8 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
                          "(particles.material with wall_material)", pm, pm, pm, wm));
   }
 
-  // models: names from the registry
-  const Section ms = top.section("models", {"normal", "tangential", "rolling", "cohesion"});
-  c.models.normal = ms.choice("normal", c.models.normal, contact::normal_models);
-  c.models.tangential = ms.choice("tangential", c.models.tangential, contact::tangential_models);
-  c.models.rolling = ms.choice("rolling", c.models.rolling, contact::rolling_models);
-  c.models.cohesion = ms.choice("cohesion", c.models.cohesion, contact::cohesion_models);
-
-  // body force; its parameters are kept (and type-checked) with type none too
-  const Section bs = top.section("body_force", {"type", "omega", "tangential_ratio", "cutoff_radius"});
-  BodyForce& B = c.body_force;
-  B.type = bs.choice("type", "swirl", std::array<std::string_view, 2>{"swirl", "none"}) == "none" ? BodyForceType::none
-                                                                                                  : BodyForceType::swirl;
-  B.omega = bs.number("omega", B.omega, non_negative);
-  B.tangential_ratio = bs.number("tangential_ratio", B.tangential_ratio, non_negative);
-  B.cutoff_radius = bs.number("cutoff_radius", B.cutoff_radius, positive);
+  // body force: the swirl inside the cylinder
+  const BodyForce& B = c.body_force;
   if (B.type == BodyForceType::swirl && !(B.cutoff_radius < D.cylinder_radius))
     r.fail(bs.at("cutoff_radius"), bs.sub("cutoff_radius"),
            fmt::format("cutoff_radius {} is not inside the cylinder (radius {})", B.cutoff_radius, D.cylinder_radius),
@@ -531,13 +562,8 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   const bool has_tstar = B.type == BodyForceType::swirl && B.omega > 0.0;
   const std::string no_tstar = B.type == BodyForceType::none ? "body_force.type is none" : "body_force.omega is 0";
 
-  // time: dt > 0, exactly one end
-  const Section ts = top.section("time", {"dt", "end_tstar", "end_time", "steps"});
-  TimeSpec& T = c.time;
-  T.dt = ts.number("dt", T.dt, positive);
-  T.end_tstar = ts.opt_number("end_tstar", non_negative);
-  T.end_time = ts.opt_number("end_time", non_negative);
-  T.steps = ts.opt_integer<std::int64_t>("steps", 0);
+  // time: exactly one end
+  const TimeSpec& T = c.time;
   std::vector<std::string_view> given;
   for (auto k : end_keys)
     if (ts.find(k)) given.push_back(k);
@@ -553,24 +579,15 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
     r.fail(ts.at(given[0]), ts.sub(given[0]), fmt::format("the run would take {:.3g} steps", run_steps),
            "at most 1e15 steps; shorten the run or raise time.dt");
 
-  // output; the t*-intervals need t* (default 0 without it)
-  const Section os = top.section("output", {"energy_every", "frame_every_tstar", "checkpoint_every_tstar"});
+  // output: the t*-intervals need t* (default 0 without it)
   Output& O = c.output;
-  O.energy_every = os.integer<std::int64_t>("energy_every", O.energy_every, 1);
   for (auto [key, field] : {std::pair{"frame_every_tstar", &O.frame_every_tstar},
                             std::pair{"checkpoint_every_tstar", &O.checkpoint_every_tstar}}) {
-    *field = os.number(key, has_tstar ? *field : 0.0, non_negative);
+    if (!has_tstar && !os.find(key)) *field = 0.0;
     if (*field > 0.0 && !has_tstar)
       r.fail(os.at(key), os.sub(key), fmt::format("{} needs t*, which the body force defines, but {}", key, no_tstar),
              "use 0 (only at the end of the run)");
   }
-
-  const Section ns = top.section("neighbor", {"skin", "sort_every"});
-  c.neighbor.skin = ns.number("skin", c.neighbor.skin, positive);
-  c.neighbor.sort_every = ns.integer<int>("sort_every", c.neighbor.sort_every, 0);
-
-  const Section gs = top.section("guards", {"max_overlap_fraction"});
-  c.guards.max_overlap_fraction = gs.number("max_overlap_fraction", c.guards.max_overlap_fraction, Range{0.0, 1.0, true, true});
   return c;
 }
 
@@ -689,6 +706,73 @@ std::string str(std::string_view s) {
   return plain ? std::string(s) : yaml_quoted(s);
 }
 
+// The value of `k` as the resolved case writes it; nullopt for a key without a value (an optional
+// end of the run, no particle file, the count a particle file decides), which is not written.
+std::optional<std::string> value_text(const Key& k, const Case& c, std::size_t entry) {
+  if (k.kind == Kind::pair)  // the entry's name, from its collection's row
+    for (const Key& coll : case_keys())
+      if (coll.kind == Kind::entries && entry_path(coll) == k.parent()) return str(std::get<Entries>(coll.place).name(c, entry));
+  return std::visit(
+      [&](const auto& place) -> std::optional<std::string> {
+        using P = std::remove_cvref_t<decltype(place)>;
+        if constexpr (std::is_same_v<P, NamedAccess>) {
+          return std::string(place.get(c, entry));
+        } else if constexpr (std::is_same_v<P, std::monostate> || std::is_same_v<P, Entries>) {
+          return std::nullopt;
+        } else {
+          const auto& v = place.get(c, entry);
+          using T = std::remove_cvref_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) return num(v);
+          else if constexpr (std::is_same_v<T, std::optional<double>>) return v ? std::optional(num(*v)) : std::nullopt;
+          else if constexpr (is_optional<T>) return v ? std::optional(fmt::format("{}", *v)) : std::nullopt;
+          else if constexpr (std::is_integral_v<T>) {
+            if constexpr (std::is_signed_v<T>)
+              if (k.negative_is_unset && v < 0) return std::nullopt;
+            return fmt::format("{}", v);
+          } else if (k.kind == Kind::path) {
+            return v.empty() ? std::nullopt : std::optional(yaml_quoted(v));
+          } else {
+            return str(v);
+          }
+        }
+      },
+      k.place);
+}
+
+bool is_map(const Key& k) { return k.kind == Kind::section || k.kind == Kind::materials || k.kind == Kind::entries; }
+
+// The keys of a section (or of one entry of a collection) as a flow map, "{a: 1, b: 2}".
+std::string flow_map(const Case& c, std::string_view section, std::size_t entry) {
+  std::string s;
+  for (const Key* k : keys_in(section))
+    if (const auto v = value_text(*k, c, entry)) s += fmt::format("{}{}: {}", s.empty() ? "" : ", ", k->name(), *v);
+  return "{" + s + "}";
+}
+
+// Layout: a key per line; a section of plain keys as one flow map; a section holding sections as a
+// block of its keys, indented; a collection as a block of entries, each one flow map.
+void write_keys(std::string& o, const Case& c, std::string_view section, const std::string& indent) {
+  for (const Key* k : keys_in(section)) {
+    if (k->kind == Kind::section) {
+      const auto inner = keys_in(k->path);
+      if (std::none_of(inner.begin(), inner.end(), [](const Key* x) { return is_map(*x); })) {
+        o += fmt::format("{}{}: {}\n", indent, k->name(), flow_map(c, k->path, 0));
+      } else {
+        o += fmt::format("{}{}:\n", indent, k->name());
+        write_keys(o, c, k->path, indent + "  ");
+      }
+    } else if (k->kind == Kind::materials || k->kind == Kind::entries) {
+      const Entries& e = std::get<Entries>(k->place);
+      o += fmt::format("{}{}:\n", indent, k->name());
+      for (std::size_t i = 0; i < e.size(c); ++i)
+        o += fmt::format("{}  {}{}\n", indent, k->kind == Kind::materials ? str(e.name(c, i)) + ": " : "- ",
+                         flow_map(c, entry_path(*k), i));
+    } else if (const auto v = value_text(*k, c, 0)) {
+      o += fmt::format("{}{}: {}\n", indent, k->name(), *v);
+    }
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- public API
@@ -767,50 +851,8 @@ void check_insertion_capacity(const Case& c) {
 }
 
 std::string write_case_yaml(const Case& c) {
-  std::string o;
-  auto out = std::back_inserter(o);
-  fmt::format_to(out, "# slagdem case, resolved: every key written out (SI units; t* = sqrt(l*/a*))\n");
-  fmt::format_to(out, "name: {}\n", str(c.name));
-  const Domain& D = c.domain;
-  fmt::format_to(out, "domain: {{cylinder_radius: {}, z_min: {}, z_max: {}, z_boundary: {}}}\n", num(D.cylinder_radius),
-                 num(D.z_min), num(D.z_max), D.z_boundary == ZBoundary::walls ? "walls" : "periodic");
-  fmt::format_to(out, "materials:\n");
-  for (const auto& m : c.materials)
-    fmt::format_to(out, "  {}: {{density: {}, youngs_modulus: {}, poisson_ratio: {}}}\n", str(m.name), num(m.density),
-                   num(m.youngs_modulus), num(m.poisson_ratio));
-  fmt::format_to(out, "interactions:\n");
-  for (const auto& in : c.interactions)
-    fmt::format_to(out, "  - {{pair: {}, restitution: {}, friction: {}, rolling_friction: {}, cohesion_energy_density: {}}}\n",
-                   str(in.material_a + "-" + in.material_b), num(in.restitution), num(in.friction),
-                   num(in.rolling_friction), num(in.cohesion_energy_density));
-  const Models& M = c.models;
-  fmt::format_to(out, "models: {{normal: {}, tangential: {}, rolling: {}, cohesion: {}}}\n", str(M.normal),
-                 str(M.tangential), str(M.rolling), str(M.cohesion));
-  const ParticlesSpec& P = c.particles;
-  fmt::format_to(out, "particles:\n");
-  if (P.count >= 0) fmt::format_to(out, "  count: {}\n", P.count);  // -1: the particle file decides
-  fmt::format_to(out, "  radius: {}\n  material: {}\n", num(P.radius), str(P.material));
-  const Insertion& I = P.insertion;
-  fmt::format_to(out, "  insertion: {{type: {}, radius: {}, seed: {}, max_attempts_per_particle: {}",
-                 I.type == InsertionType::file ? "file" : "random_cylinder", num(I.radius), I.seed,
-                 I.max_attempts_per_particle);
-  if (!I.path.empty()) fmt::format_to(out, ", path: {}", yaml_quoted(I.path));
-  fmt::format_to(out, "}}\n");
-  fmt::format_to(out, "wall_material: {}\n", str(c.wall_material));
-  const BodyForce& B = c.body_force;
-  fmt::format_to(out, "body_force: {{type: {}, omega: {}, tangential_ratio: {}, cutoff_radius: {}}}\n",
-                 B.type == BodyForceType::none ? "none" : "swirl", num(B.omega), num(B.tangential_ratio),
-                 num(B.cutoff_radius));
-  const TimeSpec& T = c.time;
-  fmt::format_to(out, "time: {{dt: {}", num(T.dt));
-  if (T.end_tstar) fmt::format_to(out, ", end_tstar: {}", num(*T.end_tstar));
-  if (T.end_time) fmt::format_to(out, ", end_time: {}", num(*T.end_time));
-  if (T.steps) fmt::format_to(out, ", steps: {}", *T.steps);
-  fmt::format_to(out, "}}\n");
-  fmt::format_to(out, "output: {{energy_every: {}, frame_every_tstar: {}, checkpoint_every_tstar: {}}}\n",
-                 c.output.energy_every, num(c.output.frame_every_tstar), num(c.output.checkpoint_every_tstar));
-  fmt::format_to(out, "neighbor: {{skin: {}, sort_every: {}}}\n", num(c.neighbor.skin), c.neighbor.sort_every);
-  fmt::format_to(out, "guards: {{max_overlap_fraction: {}}}\n", num(c.guards.max_overlap_fraction));
+  std::string o = "# slagdem case, resolved: every key written out (SI units; t* = sqrt(l*/a*))\n";
+  write_keys(o, c, "", "");
   return o;
 }
 

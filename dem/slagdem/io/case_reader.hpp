@@ -1,58 +1,12 @@
 // Case-file reader: YAML -> validated slagdem::Case, `--set` overrides, resolved-YAML writer.
 //
-// Every key of a case file (README: Case files, Outputs), its unit and its default. "required" keys have no default.
+// Every key of a case file, its unit, default and allowed values: the key table (case_keys.hpp,
+// case_keys.cpp). The reader reads the keys in the
+// table's order, each by its row's rule, then checks the rules across keys (z_max > z_min, the
+// particle file, the geometry, the pairs in use, the swirl inside the cylinder, exactly one end of
+// the run and t*, the output intervals). "required" keys have no default.
 // All values are SI. Numbers must be finite (no .nan/.inf) and plain (a quoted "1100" is a string).
 // Integers may be written as 6050, 1e6 or 6050.0, but not 6050.5.
-//
-//   name                              string            "case"             non-empty
-//   domain.cylinder_radius            m                 0.02               > 0
-//   domain.z_min                      m                 0.0
-//   domain.z_max                      m                 0.001              > z_min, z_max - z_min >= 2 R_p
-//   domain.z_boundary                 periodic | walls  periodic
-//   materials.<name>.density          kg/m^3            required           > 0
-//   materials.<name>.youngs_modulus   Pa                required           > 0
-//   materials.<name>.poisson_ratio    -                 required           in (-1, 0.5)
-//       <name>: letters, digits, '_' only ('-' separates the names of a pair); file order = material id;
-//       at least one material.
-//   interactions[]                    list              required           one entry per pair
-//   interactions[].pair               "A-B"             required           A, B defined materials; symmetric
-//   interactions[].restitution        -                 required           in (0, 1]
-//   interactions[].friction           -                 required           >= 0
-//   interactions[].rolling_friction   -                 0 (off)            >= 0
-//   interactions[].cohesion_energy_density  J/m^3       0 (off)            >= 0
-//       "B-A" is the same pair as "A-B" (a repeat is an error). Required pairs: particle material with
-//       itself and with wall_material. Extra pairs of defined materials are allowed.
-//   models.normal                     name              hertz              contact/registry.hpp
-//   models.tangential                 name              history            contact/registry.hpp
-//   models.rolling                    name              cdt                contact/registry.hpp
-//   models.cohesion                   name              sjkr               contact/registry.hpp
-//   particles.count                   -                 6050               integer >= 1; for insertion
-//       type file it may be omitted: then Case::particles.count = -1 and the file decides
-//   particles.radius                  m                 required           > 0, < cylinder_radius
-//   particles.material                material name     particle           a defined material
-//   particles.insertion.type          random_cylinder | file   random_cylinder
-//   particles.insertion.radius        m                 0.005              > 0; random_cylinder:
-//                                                                          radius + R_p <= cylinder_radius
-//   particles.insertion.seed          -                 1                  integer >= 0
-//   particles.insertion.max_attempts_per_particle  -    1000000            integer >= 1
-//   particles.insertion.path          path              "" (required for type file; the file must exist)
-//       relative to the case file's folder; stored as an absolute, normalised path
-//   wall_material                     material name     wall               a defined material
-//   body_force.type                   swirl | none      swirl
-//   body_force.omega                  rad/s             200                >= 0
-//   body_force.tangential_ratio       -                 2.29               >= 0 (a of the study's Section 3)
-//   body_force.cutoff_radius          m                 0.019              > 0; swirl: < cylinder_radius
-//       (the swirl parameters are kept, and type-checked, also with type none)
-//   time.dt                           s                 1e-8               > 0
-//   time.end_tstar | time.end_time | time.steps   t* | s | -   required: exactly one, >= 0
-//       (0 = write the initial state only). end_tstar needs t* > 0, i.e. a swirl body force with
-//       omega > 0. An override of one of the three removes the other two.
-//   output.energy_every               steps             1000               integer >= 1
-//   output.frame_every_tstar          t*                10 (0 without t*)  >= 0; > 0 needs t* > 0
-//   output.checkpoint_every_tstar     t*                10 (0 without t*)  >= 0; > 0 needs t* > 0
-//   neighbor.skin                     m                 5e-5               > 0
-//   neighbor.sort_every               rebuilds          20                 integer >= 0 (0 = never)
-//   guards.max_overlap_fraction       -                 0.5                in (0, 1)
 //
 // A missing section is an empty section (all defaults). Unknown keys are errors at every level.
 //
