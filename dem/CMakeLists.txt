@@ -19,6 +19,11 @@ endif()
 add_executable(slagdem app/main.cpp)
 target_link_libraries(slagdem PRIVATE slagdem_core CLI11::CLI11)
 target_compile_options(slagdem PRIVATE -Wall -Wextra)
+# docs/case-keys.md from the key table (`slagdem keys`); the test cli_case_keys_doc keeps it in step
+add_custom_target(case-keys-doc
+  COMMAND ${CMAKE_COMMAND} -DSLAGDEM=$<TARGET_FILE:slagdem> -DDOC=${PROJECT_SOURCE_DIR}/docs/case-keys.md -DUPDATE=ON
+          -P ${PROJECT_SOURCE_DIR}/cmake/CaseKeysDoc.cmake
+  DEPENDS slagdem VERBATIM)
 
 # The DEM bridge for the coupled gas solver: its header (dem/slagdem/bridge/dem_bridge.hpp) is
 # C++17-clean and is the only DEM header OpenFOAM-facing code sees; its implementation is part of

@@ -11,6 +11,7 @@
 #include "slagdem/analysis/analyze.hpp"
 #include "slagdem/case.hpp"
 #include "slagdem/insertion.hpp"
+#include "slagdem/io/case_keys.hpp"
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
 #include "slagdem/parallel/collective.hpp"
@@ -103,6 +104,8 @@ int slagdem_main(int argc, char** argv) {
   chk->add_option("case", case_path, "case file (YAML)")->required();
   chk->add_option("--set", overrides, "override a case key: path.to.key=value (repeatable)");
 
+  CLI::App* keys = app.add_subcommand("keys", "print every case key: unit, default, what is allowed (docs/case-keys.md)");
+
   CLI::App* rst = app.add_subcommand("restart", "continue a run from its newest valid checkpoint");
   rst->add_option("dir", restart_dir, "run folder")->required();
   auto* o_steps = rst->add_option("--steps", more_steps, "run this many more steps")->check(CLI::NonNegativeNumber);
@@ -192,6 +195,10 @@ int slagdem_main(int argc, char** argv) {
   try {
     if (!*run && !*rst && comm.parallel() && !comm.root()) return 0;  // the first process does it alone
     if (*chk) return check(case_path, overrides);
+    if (*keys) {
+      out << slagdem::io::case_keys_reference();
+      return 0;
+    }
     if (*run) {
       slagdem::Case c;
       slagdem::parallel::collective(comm, [&] { c = slagdem::io::read_case(case_path, overrides); });

@@ -23,6 +23,12 @@ add_test(NAME bad_input_catalogue
          COMMAND ${SLAGDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.py --catalogue ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
 set_tests_properties(bad_input_catalogue PROPERTIES ENVIRONMENT "${_env}" LABELS "cli;bad_input")
 
+# docs/case-keys.md is what `slagdem keys` prints from the key table (regenerate: target case-keys-doc)
+add_test(NAME cli_case_keys_doc
+         COMMAND ${CMAKE_COMMAND} -DSLAGDEM=$<TARGET_FILE:slagdem> -DDOC=${PROJECT_SOURCE_DIR}/docs/case-keys.md
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CaseKeysDoc.cmake)
+set_tests_properties(cli_case_keys_doc PROPERTIES LABELS cli)
+
 # the VTK read-back check itself: valid files pass, broken ones are rejected
 set(_vtk ${PROJECT_SOURCE_DIR}/tools/plots/test_data/vtk)
 add_test(NAME vtk_check_accepts_valid

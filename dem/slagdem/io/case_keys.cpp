@@ -1,9 +1,11 @@
-// The table of case keys (case_keys.hpp).
+// The table of case keys (case_keys.hpp) and the reference printed from it.
 #include "slagdem/io/case_keys.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <type_traits>
 
 #include "slagdem/contact/registry.hpp"
@@ -283,6 +285,128 @@ std::vector<const Key*> keys_in(std::string_view section) {
 
 std::string entry_path(const Key& collection) {
   return std::string(collection.path) + (collection.kind == Kind::materials ? ".<name>" : "[]");
+}
+
+// ---------------------------------------------------------------- the reference
+
+namespace {
+
+template <class T>
+constexpr bool is_optional = false;
+template <class T>
+constexpr bool is_optional<std::optional<T>> = true;
+
+// The default as the reference shows it: the member initialiser in case.hpp (of a default entry for
+// the keys of materials and interactions); "required" without one, "none" for no value.
+std::string default_text(const Key& k) {
+  if (k.required) return "required";
+  Case d;
+  d.materials.emplace_back();
+  d.interactions.emplace_back();
+  return std::visit(
+      [&](const auto& p) -> std::string {
+        using P = std::remove_cvref_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, std::monostate> || std::is_same_v<P, Entries>) {
+          return "";
+        } else if constexpr (std::is_same_v<P, NamedAccess>) {
+          return std::string(p.get(d, 0));
+        } else {
+          const auto& v = p.get(d, 0);
+          using T = std::remove_cvref_t<decltype(v)>;
+          if constexpr (is_optional<T>) return v ? fmt::format("{}", *v) : "none";
+          else if constexpr (std::is_same_v<T, std::string>) return v.empty() ? "none" : v;
+          else return fmt::format("{}", v);
+        }
+      },
+      k.place);
+}
+
+// The key's own rule, then (after "; ") the rule that involves other keys.
+std::string allowed_text(const Key& k) {
+  std::string own;
+  switch (k.kind) {
+    case Kind::section: break;
+    case Kind::materials: own = "map of name -> keys"; break;
+    case Kind::entries: own = "list of entries"; break;
+    case Kind::pair: own = "A-B"; break;
+    case Kind::number: own = k.range.text().empty() ? "any number" : k.range.text().substr(1); break;
+    case Kind::integer: own = fmt::format("integer >= {}", k.min); break;
+    case Kind::text: own = "non-empty"; break;
+    case Kind::choice: own = fmt::format("{}", fmt::join(k.choices, ", ")); break;
+    case Kind::material: own = "a defined material"; break;
+    case Kind::path: own = "a file path"; break;
+  }
+  if (k.also.empty()) return own;
+  return own.empty() ? std::string(k.also) : own + "; " + std::string(k.also);
+}
+
+// A markdown table, its columns padded to line up in a terminal too.
+std::string table_text(const std::vector<std::array<std::string, 5>>& rows) {
+  std::array<std::size_t, 5> width{};
+  for (const auto& r : rows)
+    for (std::size_t i = 0; i < r.size(); ++i) width[i] = std::max(width[i], r[i].size());
+  std::string o;
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    const auto& r = rows[n];
+    o += "|";
+    for (std::size_t i = 0; i < r.size(); ++i) o += " " + r[i] + std::string(width[i] - r[i].size(), ' ') + " |";
+    o += "\n";
+    if (n == 0) {
+      o += "|";
+      for (std::size_t i = 0; i < r.size(); ++i) o += std::string(width[i] + 2, '-') + "|";
+      o += "\n";
+    }
+  }
+  return o;
+}
+
+bool is_map(const Key& k) { return k.kind == Kind::section || k.kind == Kind::materials || k.kind == Kind::entries; }
+
+}  // namespace
+
+std::string case_keys_reference() {
+  std::string o =
+      "# Case keys\n"
+      "\n"
+      "Every key of a slagdem case file (YAML), printed by `slagdem keys` from the key table\n"
+      "(dem/slagdem/io/case_keys.cpp). A test fails when this file differs from it: regenerate it with\n"
+      "`cmake --build build --target case-keys-doc`.\n"
+      "\n"
+      "All values are SI. Numbers must be finite (no .nan/.inf) and plain (a quoted \"1100\" is a string);\n"
+      "integers may be written as 6050, 1e6 or 6050.0, but not 6050.5. A missing section is an empty section\n"
+      "(every key takes its default); unknown keys are errors at every level. `required` keys have no\n"
+      "default. *allowed* gives the key's own rule, then, after a `;`, the rules that involve other keys.\n"
+      "\n"
+      "`slagdem run|check CASE --set path.to.key=value` overrides a key, e.g. `--set time.end_tstar=3`,\n"
+      "`--set materials.wall.youngs_modulus=1e9`; interaction entries are addressed by their pair, in either\n"
+      "order: `--set interactions.particle-wall.restitution=0.5`. The value is YAML (`{type: none}` replaces\n"
+      "a whole section). `slagdem check` prints the case resolved, with every key written out.\n";
+  // one part per top-level key: a section's description, then the table of the keys inside it
+  const std::array<std::string, 5> head{"key", "unit", "default", "allowed", "meaning"};
+  for (const Key& top : table) {
+    if (!top.parent().empty()) continue;
+    o += fmt::format("\n## `{}`\n\n", top.path);
+    std::vector<std::array<std::string, 5>> rows{head};
+    auto add = [&](const Key& k) {
+      rows.push_back({is_map(k) ? fmt::format("**`{}`**", k.path) : fmt::format("`{}`", k.path), std::string(k.unit), default_text(k),
+                      allowed_text(k), std::string(k.doc)});
+    };
+    if (is_map(top)) {
+      std::string doc(top.doc);
+      doc.front() = static_cast<char>(std::toupper(static_cast<unsigned char>(doc.front())));
+      o += fmt::format("{}.", doc);
+      if (const std::string allowed = allowed_text(top); !allowed.empty()) o += fmt::format(" Allowed: {}.", allowed);
+      if (top.required) o += " Required.";
+      o += "\n\n";
+      const std::string inside = top.kind == Kind::section ? std::string(top.path) : entry_path(top);
+      for (const Key& k : table)
+        if (k.path.starts_with(inside) && k.path.size() > inside.size() && k.path[inside.size()] == '.') add(k);
+    } else {
+      add(top);
+    }
+    o += table_text(rows);
+  }
+  return o;
 }
 
 }  // namespace slagdem::io

@@ -2,7 +2,7 @@
 // the Case, its unit, its own rule (range, integer minimum, choices, ...) and a one-line description.
 // Derived from the table: the reader's valid keys per section and each key's own checks
 // (case_reader.cpp; the rules that involve several keys stay code there, after the table), the
-// resolved-case writer.
+// resolved-case writer, and the reference of `slagdem keys` (docs/case-keys.md, kept in step by a test).
 // A key's default is its member initialiser in the Case (case.hpp), reached through the same place.
 #pragma once
 
@@ -103,5 +103,8 @@ std::vector<const Key*> keys_in(std::string_view section);
 
 // The section path of one entry of a collection row: "materials.<name>", "interactions[]".
 std::string entry_path(const Key& collection);
+
+// The reference of every key (markdown): `slagdem keys`, docs/case-keys.md.
+std::string case_keys_reference();
 
 }  // namespace slagdem::io

@@ -1,7 +1,7 @@
 // Case-file reader: YAML -> validated slagdem::Case, `--set` overrides, resolved-YAML writer.
 //
 // Every key of a case file, its unit, default and allowed values: the key table (case_keys.hpp,
-// case_keys.cpp). The reader reads the keys in the
+// case_keys.cpp), printed by `slagdem keys` (docs/case-keys.md). The reader reads the keys in the
 // table's order, each by its row's rule, then checks the rules across keys (z_max > z_min, the
 // particle file, the geometry, the pairs in use, the swirl inside the cylinder, exactly one end of
 // the run and t*, the output intervals). "required" keys have no default.
