@@ -115,6 +115,10 @@ constexpr Key required(Key k) {
   k.required = true;
   return k;
 }
+constexpr Key negative_is_unset(Key k) {  // particles.count: -1 when the particle file decides
+  k.negative_is_unset = true;
+  return k;
+}
 
 constexpr Range poisson{-1.0, 0.5, true, true};
 constexpr Range restitution{0.0, 1.0, true, false};
@@ -168,16 +172,12 @@ constexpr Key table[] = {
     choice("models.cohesion", at<&Case::models, &Models::cohesion>, contact::cohesion_models, "the cohesion force"),
 
     section("particles", "the particles and where they start"),
-    [] {
-      Key k = integer("particles.count", at<&Case::particles, &ParticlesSpec::count>, "-", 1,
-                      "the number of particles; with insertion type file it may be omitted: the file decides");
-      k.negative_is_unset = true;  // -1: the particle file decides
-      return k;
-    }(),
+    negative_is_unset(integer("particles.count", at<&Case::particles, &ParticlesSpec::count>, "-", 1,
+                              "the number of particles; with insertion type file it may be omitted: the file decides")),
     required(number("particles.radius", at<&Case::particles, &ParticlesSpec::radius>, "m", positive,
                     "the particle radius", "< domain.cylinder_radius")),
     text("particles.material", Kind::material, at<&Case::particles, &ParticlesSpec::material>,
-           "the particles' material"),
+         "the particles' material"),
     section("particles.insertion", "the initial places of the particles"),
     choice("particles.insertion.type", named<insertion_types, &Case::particles, &ParticlesSpec::insertion, &Insertion::type>,
            insertion_types.names, "random places in the insertion cylinder, or the particle CSV of path"),
@@ -190,8 +190,8 @@ constexpr Key table[] = {
             at<&Case::particles, &ParticlesSpec::insertion, &Insertion::max_attempts_per_particle>, "-", 1,
             "random_cylinder: the tries before giving up on one sphere"),
     text("particles.insertion.path", Kind::path, at<&Case::particles, &ParticlesSpec::insertion, &Insertion::path>,
-           "file: the particle CSV, relative to the case file's folder (stored absolute)",
-           "type file: required, an existing file"),
+         "file: the particle CSV, relative to the case file's folder (stored absolute)",
+         "type file: required, an existing file"),
 
     text("wall_material", Kind::material, at<&Case::wall_material>, "the wall's material"),
 
