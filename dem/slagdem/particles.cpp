@@ -14,18 +14,10 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vecto
 }  // namespace
 
 void Particles::permute(const std::vector<std::uint32_t>& perm) {
-  { std::vector<std::int64_t> s; apply(id, perm, s); }
-  {
-    std::vector<Vec3> s;
-    apply(x, perm, s); apply(v, perm, s); apply(omega, perm, s);
-    apply(f, perm, s); apply(torque, perm, s); apply(x_build, perm, s);
-  }
-  {
-    std::vector<double> s;
-    apply(radius, perm, s); apply(mass, perm, s); apply(inv_mass, perm, s); apply(inv_inertia, perm, s);
-  }
-  { std::vector<int> s; apply(material, perm, s); }
-  { std::vector<std::uint8_t> s; apply(touched_wall, perm, s); }
+  for_each_field([&](auto, auto& a) {
+    std::remove_reference_t<decltype(a)> s;
+    apply(a, perm, s);
+  });
   const auto w = static_cast<std::size_t>(n_walls);
   if (w > 0) {
     std::vector<std::uint32_t> s(wall_slot.size());

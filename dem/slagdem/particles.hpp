@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "slagdem/vec.hpp"
@@ -15,6 +16,38 @@ namespace slagdem {
 // back when it ends (a particle carries a 4-byte slot index per wall).
 inline constexpr int kWallHistorySize = 7;
 inline constexpr std::uint32_t kNoWallSlot = 0xffffffffu;
+
+// What a per-particle array is for: the flags of its entry in Particles::fields.
+namespace field {
+inline constexpr unsigned migrated = 1u;      // moves with its particle to another process, and is gathered at the root
+inline constexpr unsigned ghost = 2u;         // copied to the ghosts of its particle (in the others a ghost holds zero)
+inline constexpr unsigned checkpointed = 4u;  // in checkpoints
+inline constexpr unsigned derived = 8u;       // recomputed from radius and material (set_mass), never sent or stored
+}  // namespace field
+
+// The entry of one array in Particles::fields: its name and its flags (as constants, for
+// `if constexpr`: a visit costs what the code written out field by field costs).
+template <unsigned Flags>
+struct FieldUse {
+  static_assert(!(Flags & field::derived) || !(Flags & (field::migrated | field::ghost | field::checkpointed)),
+                "a derived field is recomputed where it is needed, never sent or stored");
+  static constexpr bool migrated = (Flags & field::migrated) != 0;
+  static constexpr bool ghost = (Flags & field::ghost) != 0;
+  static constexpr bool checkpointed = (Flags & field::checkpointed) != 0;
+  static constexpr bool derived = (Flags & field::derived) != 0;
+  const char* name;
+};
+
+// The value of a new entry of an array of T (a particle appended, a ghost without the field):
+// zero (Eigen leaves a default-constructed vector uninitialised).
+template <class T>
+T zero_value() {
+  if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
+  else return T{};
+}
+// The element type of a per-particle array (of a visit's `auto& a`).
+template <class A>
+using element_of = typename std::remove_cvref_t<A>::value_type;
 
 struct Particles {
   std::vector<std::int64_t> id;   // stable identity (1-based in files), kept through re-sorting
@@ -39,22 +72,48 @@ struct Particles {
 
   std::size_t size() const { return id.size(); }
 
+  // The declaration of the per-particle arrays: every one but the wall histories, once, in the
+  // order of the members, with what it is for (flags in namespace field), as
+  // f(FieldUse<flags>{name}, &Particles::member). Resizing, re-sorting, migration, ghosts, the
+  // gathering at the root and checkpoints go through this list (for_each_field), so a new
+  // per-particle field is a member above and a line here. The migrated, the ghost and the
+  // checkpointed ones are sent and stored in this order (the checkpoint format v4: id to
+  // touched_wall). The wall histories (a slot per particle and wall into a pool) are not plain
+  // arrays: each of those operations handles them after the arrays.
+  template <class F>
+  static void fields(F&& f) {
+    using namespace field;
+    f(FieldUse<migrated | ghost | checkpointed>{"id"}, &Particles::id);
+    f(FieldUse<migrated | ghost | checkpointed>{"x"}, &Particles::x);
+    f(FieldUse<migrated | ghost | checkpointed>{"v"}, &Particles::v);
+    f(FieldUse<migrated | ghost | checkpointed>{"omega"}, &Particles::omega);
+    f(FieldUse<migrated | checkpointed>{"f"}, &Particles::f);
+    f(FieldUse<migrated | checkpointed>{"torque"}, &Particles::torque);
+    f(FieldUse<migrated | ghost | checkpointed>{"radius"}, &Particles::radius);
+    f(FieldUse<derived>{"mass"}, &Particles::mass);
+    f(FieldUse<derived>{"inv_mass"}, &Particles::inv_mass);
+    f(FieldUse<derived>{"inv_inertia"}, &Particles::inv_inertia);
+    f(FieldUse<migrated | ghost | checkpointed>{"material"}, &Particles::material);
+    f(FieldUse<migrated | ghost | checkpointed>{"x_build"}, &Particles::x_build);
+    f(FieldUse<migrated | checkpointed>{"touched_wall"}, &Particles::touched_wall);
+  }
+  // f(use, array) for every declared array of this set, in that order (compile-time visits).
+  template <class F>
+  void for_each_field(F&& f) {
+    fields([&](auto use, auto member) { f(use, this->*member); });
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    fields([&](auto use, auto member) { f(use, this->*member); });
+  }
+
   void resize(std::size_t n, int walls) {
-    n_walls = walls;
-    id.resize(n);
-    x.resize(n, Vec3::Zero());
-    v.resize(n, Vec3::Zero());
-    omega.resize(n, Vec3::Zero());
-    f.resize(n, Vec3::Zero());
-    torque.resize(n, Vec3::Zero());
-    radius.resize(n, 0.0);
-    mass.resize(n, 0.0);
-    inv_mass.resize(n, 0.0);
-    inv_inertia.resize(n, 0.0);
-    material.resize(n, 0);
-    x_build.resize(n, Vec3::Zero());
-    touched_wall.resize(n, 0);
+    resize_fields(n);
     reset_wall_history(walls);
+  }
+  // Every array to n particles (the new ones zero), the wall histories as they are.
+  void resize_fields(std::size_t n) {
+    for_each_field([n](auto, auto& a) { a.resize(n, zero_value<element_of<decltype(a)>>()); });
   }
 
   // No particle touches a wall.

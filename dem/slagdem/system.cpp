@@ -273,10 +273,7 @@ void System::set_particles(Particles p) {
   const int walls = geom_.periodic_z ? 1 : 3;
   const std::size_t n = p.size();
   if (p.n_walls != walls || p.wall_slot.size() != n * static_cast<std::size_t>(walls)) p.reset_wall_history(walls);
-  p.f.resize(n, Vec3::Zero());
-  p.torque.resize(n, Vec3::Zero());
-  p.x_build.resize(n, Vec3::Zero());
-  p.touched_wall.resize(n, 0);
+  p.resize_fields(n);  // the arrays not given (forces, build positions, wall flags, the derived ones) zero
   for (std::size_t i = 0; i < n; ++i)
     p.set_mass(i, case_.materials[static_cast<std::size_t>(p.material[i])].density);
   p_ = std::move(p);
