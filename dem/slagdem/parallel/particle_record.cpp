@@ -1,20 +1,42 @@
 #include "slagdem/parallel/particle_record.hpp"
 
+#include <algorithm>
+#include <type_traits>
+
 namespace slagdem::parallel {
 
 namespace {
-void put_vec3(std::string& out, const Vec3& v) { out.append(reinterpret_cast<const char*>(v.data()), 3 * sizeof(double)); }
-Vec3 get_vec3(const std::string& in, std::size_t& pos) {
-  Vec3 v;
-  std::memcpy(v.data(), in.data() + pos, 3 * sizeof(double));
-  pos += 3 * sizeof(double);
-  return v;
+// one entry of an array as bytes (Eigen vectors: their three doubles)
+template <class T>
+void put_value(std::string& out, const T& v) {
+  if constexpr (std::is_same_v<T, Vec3>) out.append(reinterpret_cast<const char*>(v.data()), 3 * sizeof(double));
+  else put(out, v);
 }
-void add_mass(Particles& p, const std::vector<double>& density) {
-  const std::size_t i = p.size() - 1;
-  p.mass.push_back(0.0);
-  p.inv_mass.push_back(0.0);
-  p.inv_inertia.push_back(0.0);
+template <class T>
+T get_value(const std::string& in, std::size_t& pos) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    Vec3 v;
+    std::memcpy(v.data(), in.data() + pos, 3 * sizeof(double));
+    pos += 3 * sizeof(double);
+    return v;
+  } else {
+    return get<T>(in, pos);
+  }
+}
+// Appends the particle whose migrated (or ghost) fields are at `pos` of `in`, in the order of
+// Particles::fields, and advances pos: the other fields zero, its wall slots empty.
+template <bool Ghost>
+void append_record(const std::string& in, std::size_t& pos, Particles& p) {
+  p.for_each_field([&](auto use, auto& a) {
+    static_assert(Ghost || use.migrated || use.derived, "a per-particle field neither migrated nor derived");
+    using T = element_of<decltype(a)>;
+    if constexpr (Ghost ? use.ghost : use.migrated) a.push_back(get_value<T>(in, pos));
+    else a.push_back(zero_value<T>());
+  });
+  p.wall_slot.resize(p.wall_slot.size() + static_cast<std::size_t>(p.n_walls), kNoWallSlot);
+}
+// the derived fields of particle i: mass and inertia from `density` [kg/m^3] of its material
+void set_derived(Particles& p, std::size_t i, const std::vector<double>& density) {
   p.set_mass(i, density[static_cast<std::size_t>(p.material[i])]);
 }
 // a particle's wall slots: one per wall
@@ -27,16 +49,9 @@ void release_walls(Particles& p, std::size_t i) {
 }  // namespace
 
 void pack_particle(const Particles& p, std::size_t i, std::string& out) {
-  put(out, p.id[i]);
-  put_vec3(out, p.x[i]);
-  put_vec3(out, p.v[i]);
-  put_vec3(out, p.omega[i]);
-  put_vec3(out, p.f[i]);
-  put_vec3(out, p.torque[i]);
-  put(out, p.radius[i]);
-  put(out, p.material[i]);
-  put_vec3(out, p.x_build[i]);
-  put(out, p.touched_wall[i]);
+  p.for_each_field([&](auto use, const auto& a) {
+    if constexpr (use.migrated) put_value(out, a[i]);
+  });
   // the histories of the walls it touches: a flag per wall, then the history if set
   for (int w = 0; w < p.n_walls; ++w) {
     const double* h = p.wall_hist(i, w);
@@ -46,50 +61,26 @@ void pack_particle(const Particles& p, std::size_t i, std::string& out) {
 }
 
 void unpack_particle(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density) {
-  p.id.push_back(get<std::int64_t>(in, pos));
-  p.x.push_back(get_vec3(in, pos));
-  p.v.push_back(get_vec3(in, pos));
-  p.omega.push_back(get_vec3(in, pos));
-  p.f.push_back(get_vec3(in, pos));
-  p.torque.push_back(get_vec3(in, pos));
-  p.radius.push_back(get<double>(in, pos));
-  p.material.push_back(get<int>(in, pos));
-  p.x_build.push_back(get_vec3(in, pos));
-  p.touched_wall.push_back(get<std::uint8_t>(in, pos));
+  append_record<false>(in, pos, p);
   const std::size_t i = p.size() - 1;
-  p.wall_slot.resize(p.wall_slot.size() + walls(p), kNoWallSlot);
   for (int w = 0; w < p.n_walls; ++w) {
     if (get<std::uint8_t>(in, pos) == 0) continue;
     double* h = p.wall_acquire(i, w);
     std::memcpy(h, in.data() + pos, kWallHistorySize * sizeof(double));
     pos += kWallHistorySize * sizeof(double);
   }
-  add_mass(p, density);
+  set_derived(p, i, density);
 }
 
 void pack_ghost(const Particles& p, std::size_t i, std::string& out) {
-  put(out, p.id[i]);
-  put_vec3(out, p.x[i]);
-  put_vec3(out, p.v[i]);
-  put_vec3(out, p.omega[i]);
-  put(out, p.radius[i]);
-  put(out, p.material[i]);
-  put_vec3(out, p.x_build[i]);
+  p.for_each_field([&](auto use, const auto& a) {
+    if constexpr (use.ghost) put_value(out, a[i]);
+  });
 }
 
 void unpack_ghost(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density) {
-  p.id.push_back(get<std::int64_t>(in, pos));
-  p.x.push_back(get_vec3(in, pos));
-  p.v.push_back(get_vec3(in, pos));
-  p.omega.push_back(get_vec3(in, pos));
-  p.f.push_back(Vec3::Zero());
-  p.torque.push_back(Vec3::Zero());
-  p.radius.push_back(get<double>(in, pos));
-  p.material.push_back(get<int>(in, pos));
-  p.x_build.push_back(get_vec3(in, pos));
-  p.touched_wall.push_back(0);
-  p.wall_slot.resize(p.wall_slot.size() + walls(p), kNoWallSlot);  // a ghost touches no wall here
-  add_mass(p, density);
+  append_record<true>(in, pos, p);  // a ghost touches no wall here
+  set_derived(p, p.size() - 1, density);
 }
 
 namespace {
@@ -106,19 +97,7 @@ void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep) {
     if (k < keep.size() && keep[k] == i) ++k;
     else release_walls(p, i);
   }
-  keep_in(p.id, keep);
-  keep_in(p.x, keep);
-  keep_in(p.v, keep);
-  keep_in(p.omega, keep);
-  keep_in(p.f, keep);
-  keep_in(p.torque, keep);
-  keep_in(p.radius, keep);
-  keep_in(p.mass, keep);
-  keep_in(p.inv_mass, keep);
-  keep_in(p.inv_inertia, keep);
-  keep_in(p.material, keep);
-  keep_in(p.x_build, keep);
-  keep_in(p.touched_wall, keep);
+  p.for_each_field([&](auto, auto& a) { keep_in(a, keep); });
   const std::size_t w = walls(p);
   for (std::size_t k = 0; k < keep.size(); ++k)
     if (keep[k] != k) std::copy_n(&p.wall_slot[keep[k] * w], w, &p.wall_slot[k * w]);
@@ -126,38 +105,14 @@ void keep_particles(Particles& p, const std::vector<std::uint32_t>& keep) {
 }
 
 void reserve_particles(Particles& p, std::size_t n) {
-  p.id.reserve(n);
-  p.x.reserve(n);
-  p.v.reserve(n);
-  p.omega.reserve(n);
-  p.f.reserve(n);
-  p.torque.reserve(n);
-  p.radius.reserve(n);
-  p.mass.reserve(n);
-  p.inv_mass.reserve(n);
-  p.inv_inertia.reserve(n);
-  p.material.reserve(n);
-  p.x_build.reserve(n);
-  p.touched_wall.reserve(n);
+  p.for_each_field([n](auto, auto& a) { a.reserve(n); });
   p.wall_slot.reserve(n * walls(p));
 }
 
 void truncate_particles(Particles& p, std::size_t n) {
   if (p.size() <= n) return;
   for (std::size_t i = n; i < p.size(); ++i) release_walls(p, i);
-  p.id.resize(n);
-  p.x.resize(n);
-  p.v.resize(n);
-  p.omega.resize(n);
-  p.f.resize(n);
-  p.torque.resize(n);
-  p.radius.resize(n);
-  p.mass.resize(n);
-  p.inv_mass.resize(n);
-  p.inv_inertia.resize(n);
-  p.material.resize(n);
-  p.x_build.resize(n);
-  p.touched_wall.resize(n);
+  p.for_each_field([n](auto, auto& a) { a.resize(n, zero_value<element_of<decltype(a)>>()); });
   p.wall_slot.resize(n * walls(p));
 }
 

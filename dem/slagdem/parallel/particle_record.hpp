@@ -1,6 +1,6 @@
 // A particle's state as bytes, to move it to another process (migration), to copy it as a ghost,
-// or to gather every particle at the root for the outputs and checkpoints. The one place that
-// knows every per-particle field of Particles for these purposes.
+// or to gather every particle at the root for the outputs and checkpoints. Which fields go where
+// is declared with the fields, in Particles::fields (flags field::migrated, field::ghost).
 #pragma once
 
 #include <cstdint>
@@ -12,14 +12,15 @@
 
 namespace slagdem::parallel {
 
-// Everything a particle carries: identity, kinematics, the forces of the step just done, radius,
-// material, neighbour-build position, wall flag and its wall contact histories.
+// Everything a particle carries (the migrated fields: identity, kinematics, the forces of the step
+// just done, radius, material, neighbour-build position, wall flag) and its wall contact histories.
 void pack_particle(const Particles& p, std::size_t i, std::string& out);
 // Appends the particle packed at `pos` of `in` to p (mass and inertia from `density` [kg/m^3] of
 // its material) and advances pos.
 void unpack_particle(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density);
 
-// What a ghost needs: id, x, v, omega, radius, material, neighbour-build position.
+// What a ghost needs (the ghost fields: id, x, v, omega, radius, material, neighbour-build
+// position); at the ghost the others are zero but mass and inertia, from `density`.
 void pack_ghost(const Particles& p, std::size_t i, std::string& out);
 void unpack_ghost(const std::string& in, std::size_t& pos, Particles& p, const std::vector<double>& density);
 
