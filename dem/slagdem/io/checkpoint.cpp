@@ -206,16 +206,12 @@ void put_payload(Writer<Sink>& w, const System& s, const OutputSchedule& sched, 
   w.put(static_cast<std::int32_t>(s.history_size()));
   w.put(s.counts());
   w.put(sched);
-  w.put_vec(p.id);
-  w.put_vec(p.x);
-  w.put_vec(p.v);
-  w.put_vec(p.omega);
-  w.put_vec(p.f);
-  w.put_vec(p.torque);
-  w.put_vec(p.radius);
-  w.put_vec(p.material);
-  w.put_vec(p.x_build);
-  w.put_vec(p.touched_wall);
+  // the checkpointed arrays, in the order of Particles::fields (v4: id to touched_wall);
+  // a restart must find every field again: it is stored or derived
+  p.for_each_field([&](auto use, const auto& a) {
+    static_assert(use.checkpointed || use.derived, "a per-particle field neither checkpointed nor derived");
+    if constexpr (use.checkpointed) w.put_vec(a);
+  });
   w.put_vec(s.impacts);
   // wall histories of the particles touching a wall: keys (storage index * n_walls + wall), then
   // kWallHistorySize doubles per key
@@ -314,21 +310,20 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   if (hist != s.history_size())
     throw InputError(fmt::format("{}: written with another contact model (history size {}, this case {})",
                                          file.string(), hist, s.history_size()));
+  // the checkpointed arrays (as written above); the first (id) gives the number of particles
   Particles p;
-  r.get_vec(p.id);
-  const std::size_t n = p.id.size();
-  if (s.config().particles.count >= 0 && static_cast<std::int64_t>(n) != s.config().particles.count)
-    throw InputError(fmt::format("{}: this checkpoint holds {} particles, the run's case {}: it belongs to another run",
-                                 file.string(), n, s.config().particles.count));
-  r.get_vec(p.x, n);
-  r.get_vec(p.v, n);
-  r.get_vec(p.omega, n);
-  r.get_vec(p.f, n);
-  r.get_vec(p.torque, n);
-  r.get_vec(p.radius, n);
-  r.get_vec(p.material, n);
-  r.get_vec(p.x_build, n);
-  r.get_vec(p.touched_wall, n);
+  constexpr std::size_t unknown = static_cast<std::size_t>(-1);
+  std::size_t n = unknown;
+  p.for_each_field([&](auto use, auto& a) {
+    if constexpr (use.checkpointed) {
+      r.get_vec(a, n);
+      if (n != unknown) return;
+      n = a.size();
+      if (s.config().particles.count >= 0 && static_cast<std::int64_t>(n) != s.config().particles.count)
+        throw InputError(fmt::format("{}: this checkpoint holds {} particles, the run's case {}: it belongs to another run",
+                                     file.string(), n, s.config().particles.count));
+    }
+  });
   std::vector<WallImpact> impacts;
   r.get_vec(impacts);
   const auto n_walls = r.get<std::int32_t>();
@@ -348,10 +343,7 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   NeighborList::Saved h;
   r.get_vec(h.keys);
   r.get_vec(h.values, h.keys.size() * static_cast<std::size_t>(hist));
-  p.mass.resize(n);
-  p.inv_mass.resize(n);
-  p.inv_inertia.resize(n);
-  s.set_particles(std::move(p));
+  s.set_particles(std::move(p));  // (which sizes and sets the derived fields)
   s.step_count = step;
   s.time = time;
   s.dt = dt;
