@@ -10,12 +10,10 @@
 namespace slagdem::coupling {
 
 Interpolation parse_interpolation(const std::string& name) {
-  if (name == "cell") return Interpolation::Cell;
-  if (name == "trilinear") return Interpolation::Trilinear;
-  throw std::invalid_argument("unknown interpolation '" + name + "'; valid names: cell trilinear");
+  return parse_choice(kInterpolations, name, "interpolation");
 }
 
-const char* to_string(Interpolation m) { return m == Interpolation::Cell ? "cell" : "trilinear"; }
+const char* to_string(Interpolation m) { return choice_name(kInterpolations, m); }
 
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -33,7 +33,8 @@ double cd_times_w_sn(double re, double w, double mu_over_rho_d) {
 
 class SchillerNaumann final : public DragLaw {
  public:
-  const char* name() const override { return "SchillerNaumann"; }
+  static constexpr const char* kName = "SchillerNaumann";
+  const char* name() const override { return kName; }
   double beta(const DragInput& in) const override {
     check(in, name());
     const double d = in.diameter, w = in.slip_speed;
@@ -45,7 +46,8 @@ class SchillerNaumann final : public DragLaw {
 
 class DiFelice final : public DragLaw {
  public:
-  const char* name() const override { return "DiFelice"; }
+  static constexpr const char* kName = "DiFelice";
+  const char* name() const override { return kName; }
   double beta(const DragInput& in) const override {
     check(in, name());
     const double d = in.diameter, w = in.slip_speed, a = in.alpha;
@@ -62,7 +64,8 @@ class DiFelice final : public DragLaw {
 
 class Gidaspow final : public DragLaw {
  public:
-  const char* name() const override { return "Gidaspow"; }
+  static constexpr const char* kName = "Gidaspow";
+  const char* name() const override { return kName; }
   double beta(const DragInput& in) const override {
     check(in, name());
     const double d = in.diameter, w = in.slip_speed, a = in.alpha, phi = 1.0 - a;
@@ -79,7 +82,8 @@ class Gidaspow final : public DragLaw {
 
 class KochHill final : public DragLaw {
  public:
-  const char* name() const override { return "KochHill"; }
+  static constexpr const char* kName = "KochHill";
+  const char* name() const override { return kName; }
   double beta(const DragInput& in) const override {
     check(in, name());
     const double d = in.diameter, w = in.slip_speed, a = in.alpha, phi = 1.0 - a;
@@ -100,7 +104,8 @@ class KochHill final : public DragLaw {
 
 class Beetstra final : public DragLaw {
  public:
-  const char* name() const override { return "Beetstra"; }
+  static constexpr const char* kName = "Beetstra";
+  const char* name() const override { return kName; }
   double beta(const DragInput& in) const override {
     check(in, name());
     const double d = in.diameter, w = in.slip_speed, a = in.alpha, phi = 1.0 - a;
@@ -114,31 +119,44 @@ class Beetstra final : public DragLaw {
   }
 };
 
+// The registry of the drag laws: each law's name (its kName) and how to make it, in the order of
+// drag_law_names().
+struct RegisteredLaw {
+  const char* name;
+  std::unique_ptr<DragLaw> (*make)();
+};
+
+template <class Law>
+std::unique_ptr<DragLaw> make_law() {
+  return std::make_unique<Law>();
+}
+
+constexpr RegisteredLaw kDragLaws[] = {
+    {SchillerNaumann::kName, &make_law<SchillerNaumann>},
+    {DiFelice::kName, &make_law<DiFelice>},
+    {Gidaspow::kName, &make_law<Gidaspow>},
+    {KochHill::kName, &make_law<KochHill>},
+    {Beetstra::kName, &make_law<Beetstra>},
+};
+
 }  // namespace
 
 std::vector<std::string> drag_law_names() {
-  return {"SchillerNaumann", "DiFelice", "Gidaspow", "KochHill", "Beetstra"};
+  std::vector<std::string> names;
+  for (const auto& law : kDragLaws) names.emplace_back(law.name);
+  return names;
 }
 
 std::unique_ptr<DragLaw> make_drag_law(const std::string& name) {
-  if (name == "SchillerNaumann") return std::make_unique<SchillerNaumann>();
-  if (name == "DiFelice") return std::make_unique<DiFelice>();
-  if (name == "Gidaspow") return std::make_unique<Gidaspow>();
-  if (name == "KochHill") return std::make_unique<KochHill>();
-  if (name == "Beetstra") return std::make_unique<Beetstra>();
-  std::ostringstream s;
-  s << "unknown drag law '" << name << "'; valid names:";
-  for (const auto& n : drag_law_names()) s << ' ' << n;
-  throw std::invalid_argument(s.str());
+  for (const auto& law : kDragLaws)
+    if (name == law.name) return law.make();
+  throw std::invalid_argument("unknown drag law '" + name + "'; valid names: " + joined_names(drag_law_names()));
 }
 
 InteractionModel parse_interaction_model(const std::string& name) {
-  if (name == "A") return InteractionModel::A;
-  if (name == "B") return InteractionModel::B;
-  throw std::invalid_argument("unknown interaction model '" + name +
-                              "'; valid names: A B (Zhou et al. 2010; B is the default)");
+  return parse_choice(kInteractionModels, name, "interaction model", " (Zhou et al. 2010; B is the default)");
 }
 
-const char* to_string(InteractionModel m) { return m == InteractionModel::A ? "A" : "B"; }
+const char* to_string(InteractionModel m) { return choice_name(kInteractionModels, m); }
 
 }  // namespace slagdem::coupling

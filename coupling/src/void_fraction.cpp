@@ -9,12 +9,10 @@
 namespace slagdem::coupling {
 
 VoidFractionModel parse_void_fraction_model(const std::string& name) {
-  if (name == "centre") return VoidFractionModel::Centre;
-  if (name == "divided") return VoidFractionModel::Divided;
-  throw std::invalid_argument("unknown void fraction model '" + name + "'; valid names: centre divided");
+  return parse_choice(kVoidFractionModels, name, "void fraction model");
 }
 
-const char* to_string(VoidFractionModel m) { return m == VoidFractionModel::Centre ? "centre" : "divided"; }
+const char* to_string(VoidFractionModel m) { return choice_name(kVoidFractionModels, m); }
 
 const std::vector<Vec3>& divided_unit_points() {
   static const std::vector<Vec3> points = [] {

@@ -95,7 +95,7 @@ TEST_P(TwoWayBalance, MomentumConservedOverEachInterval) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllCombinations, TwoWayBalance,
-    ::testing::Combine(::testing::Values("SchillerNaumann", "DiFelice", "Gidaspow", "KochHill", "Beetstra"),
+    ::testing::Combine(::testing::ValuesIn(drag_law_names()),  // the registry
                        ::testing::Values(InteractionModel::A, InteractionModel::B),
                        ::testing::Values(VoidFractionModel::Centre, VoidFractionModel::Divided),
                        ::testing::Values(Interpolation::Cell, Interpolation::Trilinear)),

@@ -86,8 +86,7 @@ TEST_P(Relaxation, MatchesTheOdeInBothModels) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllLaws, Relaxation,
-                         ::testing::Values("SchillerNaumann", "DiFelice", "Gidaspow", "KochHill", "Beetstra"));
+INSTANTIATE_TEST_SUITE_P(AllLaws, Relaxation, ::testing::ValuesIn(drag_law_names()));  // the registry
 
 TEST(RelaxationDense, GidaspowErgunBranch) {
   // box 0.2558 mm: alpha = 0.75 < 0.8, the Ergun branch

@@ -43,6 +43,8 @@
 #include <string>
 #include <vector>
 
+#include "slagdem/coupling/choices.hpp"
+
 namespace slagdem::coupling {
 
 struct DragInput {
@@ -61,7 +63,9 @@ class DragLaw {
   virtual double beta(const DragInput& in) const = 0;
 };
 
-// The registered names, in this order: SchillerNaumann, DiFelice, Gidaspow, KochHill, Beetstra.
+// The registry of the drag laws is the table of (name, law) in drag.cpp, the only place where their
+// names are spelt (the gas solver's reader of dragLaw, its messages and the tests take them from
+// here). The registered names, in the table's order (the order of the list above).
 std::vector<std::string> drag_law_names();
 // The law of that name (exact spelling); std::invalid_argument listing the valid names otherwise.
 std::unique_ptr<DragLaw> make_drag_law(const std::string& name);
@@ -81,7 +85,13 @@ std::unique_ptr<DragLaw> make_drag_law(const std::string& name);
 // MFIX and CFDEMcoupling do the same.)
 enum class InteractionModel { A, B };
 
-InteractionModel parse_interaction_model(const std::string& name);  // "A" | "B"
+// The registry of the interaction models' names (choices.hpp).
+inline constexpr NamedChoice<InteractionModel> kInteractionModels[] = {
+    {InteractionModel::A, "A"},
+    {InteractionModel::B, "B"},
+};
+
+InteractionModel parse_interaction_model(const std::string& name);  // a name of kInteractionModels
 const char* to_string(InteractionModel m);
 
 // beta of the particle's drag under the model: beta (A) or beta / alpha (B).

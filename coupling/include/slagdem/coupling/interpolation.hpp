@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "slagdem/coupling/choices.hpp"
 #include "slagdem/coupling/mesh.hpp"
 #include "slagdem/coupling/types.hpp"
 
@@ -14,7 +15,13 @@ namespace slagdem::coupling {
 
 enum class Interpolation { Cell, Trilinear };
 
-Interpolation parse_interpolation(const std::string& name);  // "cell" | "trilinear"
+// The registry of the interpolations' names (choices.hpp).
+inline constexpr NamedChoice<Interpolation> kInterpolations[] = {
+    {Interpolation::Cell, "cell"},
+    {Interpolation::Trilinear, "trilinear"},
+};
+
+Interpolation parse_interpolation(const std::string& name);  // a name of kInterpolations
 const char* to_string(Interpolation m);
 
 // Value of the cell-centred field at x, x inside `cell`.

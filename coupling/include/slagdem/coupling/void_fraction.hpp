@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "slagdem/coupling/choices.hpp"
 #include "slagdem/coupling/mesh.hpp"
 #include "slagdem/coupling/types.hpp"
 
@@ -31,7 +32,13 @@ namespace slagdem::coupling {
 
 enum class VoidFractionModel { Centre, Divided };
 
-VoidFractionModel parse_void_fraction_model(const std::string& name);  // "centre" | "divided"
+// The registry of the void fraction models' names (choices.hpp).
+inline constexpr NamedChoice<VoidFractionModel> kVoidFractionModels[] = {
+    {VoidFractionModel::Centre, "centre"},
+    {VoidFractionModel::Divided, "divided"},
+};
+
+VoidFractionModel parse_void_fraction_model(const std::string& name);  // a name of kVoidFractionModels
 const char* to_string(VoidFractionModel m);
 
 // The 29 points of "divided" for a unit sphere at the origin (index 0 is the centre).
