@@ -15,6 +15,10 @@ Interpolation parse_interpolation(const std::string& name) {
 
 const char* to_string(Interpolation m) { return choice_name(kInterpolations, m); }
 
+void DemStepper::step(double, FluidForce&) {
+  throw std::logic_error("DemStepper: this DEM steps by count (run_steps), not by a length");
+}
+
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -132,7 +136,7 @@ IntervalReport CouplingLoop::advance() {
   const int m = settings_.dem_steps_per_drag;
   const double drag0 = times_.drag;
   auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < settings_.dem_steps_per_gas_step / m; ++k) dem_.step(settings_.dem_dt * m, fluid_);
+  for (int k = 0; k < settings_.dem_steps_per_gas_step / m; ++k) dem_.run_steps(m, settings_.dem_dt * m, fluid_);
   times_.dem += seconds_since(t0) - (times_.drag - drag0);
   t0 = std::chrono::steady_clock::now();
 

@@ -45,10 +45,9 @@ public:
         return p;
     }
 
-    void step(double dt, cpl::FluidForce& fluid) override
+    //- steps DEM steps (dem_steps_per_drag) of total length dt, the count as the loop gives it
+    void run_steps(int steps, double dt, cpl::FluidForce& fluid) override
     {
-        // dt is dem_steps_per_drag DEM steps
-        const std::int64_t steps = std::llround(dt/dem_.dt());
         dem_.step
         (
             [&](double* force)

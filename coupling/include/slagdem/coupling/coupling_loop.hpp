@@ -30,7 +30,7 @@
 // particle that changes process in the middle of an interval keeps its cell c_p and gets its whole
 // kick. The report is the same on every process. Every call is then collective.
 //
-// The DEM side's contract (DemStepper::step): call FluidForce::evaluate once at the start of each
+// The DEM side's contract (DemStepper::run_steps): call FluidForce::evaluate once at the start of each
 // step with the particles' state at that time and add force * dt / m to their velocities (an
 // operator-split kick of the full step), then do the DEM's own step (contacts, Verlet, ...).
 #pragma once
@@ -100,9 +100,17 @@ class DemStepper {
  public:
   virtual ~DemStepper() = default;
   virtual ParticleArrays particles() const = 0;
-  // DEM steps of total length dt (M steps of the DEM's own time step, M = dem_steps_per_drag;
-  // contract in the file comment: evaluate once at the start, kick by force dt / m, then the steps).
-  virtual void step(double dt, FluidForce& fluid) = 0;
+  // `steps` DEM steps of the DEM's own time step (steps = M = dem_steps_per_drag), of total length
+  // dt = steps dem_dt (contract in the file comment: evaluate once at the start, kick by force dt / m,
+  // then the steps). The loop calls this one: a DEM that counts its steps overrides it and takes the
+  // count as it is; the default hands the length to step(dt, fluid).
+  virtual void run_steps(int steps, double dt, FluidForce& fluid) {
+    (void)steps;
+    step(dt, fluid);
+  }
+  // The same for a DEM that is given the length only (e.g. one step of length dt). The default, for a
+  // DEM that overrides run_steps instead, throws std::logic_error.
+  virtual void step(double dt, FluidForce& fluid);
   // Add dv[i] to particle i's velocity (two-way's end-of-interval kick).
   virtual void add_velocity(const Vec3* dv) = 0;
 };
