@@ -26,7 +26,7 @@ surfaceScalarField rAUf("Dp", fvc::interpolate(rAU));
 const surfaceScalarField alphaPf
 (
     "alphaPf",
-    coupling.form() == Foam::slagdem::couplingProperties::momentumForm::A
+    coupling.form() == ::slagdem::coupling::InteractionModel::A
   ? alphaf
   : surfaceScalarField("one", alphaf*0 + 1)
 );
@@ -35,7 +35,7 @@ const surfaceScalarField alphaPf
 const volScalarField alphaP
 (
     "alphaP",
-    coupling.form() == Foam::slagdem::couplingProperties::momentumForm::A
+    coupling.form() == ::slagdem::coupling::InteractionModel::A
   ? alpha
   : volScalarField("one", alpha*0 + 1)
 );

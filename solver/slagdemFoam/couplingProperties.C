@@ -1,28 +1,46 @@
 // slagdem — CFD–DEM of char and ash particles at the slag wall of an entrained-flow gasifier.
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "couplingProperties.H"
+#include "swirlDrive.H"
 #include "Time.H"
 #include "OSspecific.H"
+
+#include <cmath>
+#include <string>
 
 namespace Foam
 {
 namespace slagdem
 {
 
-const wordList couplingProperties::couplingModeNames({"none", "oneWay", "twoWay"});
-const wordList couplingProperties::dragLawNames(
-    {"SchillerNaumann", "DiFelice", "Gidaspow", "KochHill", "Beetstra"});
-const wordList couplingProperties::voidFractionNames({"centre", "divided"});
-const wordList couplingProperties::momentumFormNames({"A", "B"});
-const wordList couplingProperties::swirlTypeNames({"none", "fixedForce", "meanVelocity"});
-const wordList couplingProperties::entryNames(
-    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "demTimeStep",
-     "momentumForm", "alphaMin", "swirl", "demOutput", "dragInterval"});
-const wordList couplingProperties::swirlEntryNames(
-    {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
-
 namespace
 {
+
+namespace cpl = ::slagdem::coupling;
+
+// A Foam::Enum of a registry of the coupling layer (choices.hpp)
+template<class E, std::size_t N>
+Enum<E> enumOf(const cpl::NamedChoice<E> (&registry)[N])
+{
+    Enum<E> e;
+    for (const auto& c : registry)
+    {
+        e.append({{c.value, c.name}});
+    }
+    return e;
+}
+
+// A Foam::Enum of names: the value of each is its position
+Enum<label> enumOf(const std::vector<std::string>& names)
+{
+    Enum<label> e;
+    for (std::size_t i = 0; i < names.size(); ++i)
+    {
+        e.append({{label(i), names[i].c_str()}});
+    }
+    return e;
+}
+
 // "a b c" for the messages
 std::string joined(const wordList& words)
 {
@@ -34,25 +52,44 @@ std::string joined(const wordList& words)
     }
     return s;
 }
-}
 
-word couplingProperties::readChoice
-(
-    const dictionary& dict,
-    const word& key,
-    const wordList& choices
-)
+// The value of entry key, which must be one of the names of choices
+template<class E>
+E readChoice(const dictionary& dict, const word& key, const Enum<E>& choices)
 {
     const word value(dict.get<word>(key));
     if (!choices.found(value))
     {
         FatalIOErrorInFunction(dict)
             << "entry '" << key << "': unknown choice '" << value << "'" << nl
-            << "    valid choices for " << key << ": " << joined(choices).c_str() << nl
+            << "    valid choices for " << key << ": " << joined(choices.names()).c_str() << nl
             << exit(FatalIOError);
     }
-    return value;
+    return choices.get(value);
 }
+
+} // namespace
+
+const Enum<couplingProperties::couplingMode> couplingProperties::couplingModes
+({
+    {couplingMode::none, "none"},
+    {couplingMode::oneWay, "oneWay"},
+    {couplingMode::twoWay, "twoWay"},
+});
+const Enum<label> couplingProperties::dragLaws(enumOf(cpl::drag_law_names()));
+const Enum<cpl::VoidFractionModel> couplingProperties::voidFractionModels
+(
+    enumOf(cpl::kVoidFractionModels)
+);
+const Enum<cpl::InteractionModel> couplingProperties::momentumForms
+(
+    enumOf(cpl::kInteractionModels)
+);
+const wordList couplingProperties::entryNames(
+    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "demTimeStep",
+     "momentumForm", "alphaMin", "swirl", "demOutput", "dragInterval"});
+const wordList couplingProperties::swirlEntryNames(
+    {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
 
 void couplingProperties::checkKnown(const dictionary& dict, const wordList& known)
 {
@@ -88,10 +125,10 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     // a missing entry is reported by OpenFOAM's own lookup ("Entry 'x' not found ...")
     demCase_ = dict.get<fileName>("demCase");
     demOutput_ = dict.get<fileName>("demOutput");
-    coupling_ = couplingMode(couplingModeNames.find(readChoice(dict, "coupling", couplingModeNames)));
-    dragLaw_ = readChoice(dict, "dragLaw", dragLawNames);
-    voidFraction_ = readChoice(dict, "voidFraction", voidFractionNames);
-    form_ = momentumForm(momentumFormNames.find(readChoice(dict, "momentumForm", momentumFormNames)));
+    coupling_ = readChoice(dict, "coupling", couplingModes);
+    dragLaw_ = dragLaws[readChoice(dict, "dragLaw", dragLaws)];
+    voidFraction_ = readChoice(dict, "voidFraction", voidFractionModels);
+    form_ = readChoice(dict, "momentumForm", momentumForms);
 
     couplingInterval_ = dict.get<label>("couplingInterval");
     if (couplingInterval_ < 1)
@@ -169,7 +206,7 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
 
     const dictionary& swirl = dict.subDict("swirl");
     checkKnown(swirl, swirlEntryNames);
-    readChoice(swirl, "type", swirlTypeNames);
+    readChoice(swirl, "type", swirlDrive::driveTypes);
 }
 
 fileName couplingProperties::demCasePath(const Time& runTime) const

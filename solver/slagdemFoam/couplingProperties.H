@@ -4,14 +4,21 @@
 // constant/couplingProperties: how the gas solver slagdemFoam is coupled to the DEM, and the
 // swirl drive. Every entry is read and checked when the solver starts, before its first step;
 // a missing, misspelt or invalid entry stops it with an OpenFOAM FatalIOError that names the
-// entry and, for a choice, the valid choices. The format is described in solver/README.md.
+// entry and, for a choice, the valid choices. The choices of the coupling layer (drag law, void
+// fraction, momentum form) are read with Foam::Enum lookups made from the coupling layer's
+// registries (coupling/include/slagdem/coupling/), so their names are spelt there only. The format
+// is described in solver/README.md.
 #ifndef slagdem_couplingProperties_H
 #define slagdem_couplingProperties_H
 
 #include "IOdictionary.H"
 #include "fvMesh.H"
 #include "wordList.H"
+#include "Enum.H"
 #include "Time.H"
+
+#include "slagdem/coupling/drag.hpp"
+#include "slagdem/coupling/void_fraction.hpp"
 
 namespace Foam
 {
@@ -24,14 +31,13 @@ class couplingProperties
 {
 public:
     enum class couplingMode { none, oneWay, twoWay };
-    enum class momentumForm { A, B };
 
-    //- Names of the choices, in the order of the enumerations / as offered to the coupling
-    static const wordList couplingModeNames;
-    static const wordList dragLawNames;
-    static const wordList voidFractionNames;
-    static const wordList momentumFormNames;
-    static const wordList swirlTypeNames;
+    //- The choices (entry names as Foam::Enum): the coupling modes are the solver's own; the
+    //  others are the coupling layer's registries (dragLaws: the position in drag_law_names())
+    static const Enum<couplingMode> couplingModes;
+    static const Enum<label> dragLaws;
+    static const Enum<::slagdem::coupling::VoidFractionModel> voidFractionModels;
+    static const Enum<::slagdem::coupling::InteractionModel> momentumForms;
     //- Every top-level entry (anything else is refused as unknown)
     static const wordList entryNames;
     static const wordList swirlEntryNames;
@@ -41,15 +47,13 @@ private:
     fileName demOutput_;
     couplingMode coupling_;
     word dragLaw_;
-    word voidFraction_;
+    ::slagdem::coupling::VoidFractionModel voidFraction_;
     label couplingInterval_;
     label dragInterval_;
     scalar demTimeStep_;
-    momentumForm form_;
+    ::slagdem::coupling::InteractionModel form_;
     scalar alphaMin_;
 
-    //- The word of entry key, which must be one of choices
-    static word readChoice(const dictionary& dict, const word& key, const wordList& choices);
     //- Refuse entries that are not in the list of known ones
     static void checkKnown(const dictionary& dict, const wordList& known);
 
@@ -65,16 +69,18 @@ public:
     fileName demCasePath(const Time& runTime) const;
     fileName demOutputPath(const Time& runTime) const;
     couplingMode coupling() const { return coupling_; }
-    const word& couplingName() const { return couplingModeNames[label(coupling_)]; }
+    const word& couplingName() const { return couplingModes[coupling_]; }
+    //- The drag law's name (one of ::slagdem::coupling::drag_law_names())
     const word& dragLaw() const { return dragLaw_; }
-    const word& voidFraction() const { return voidFraction_; }
+    ::slagdem::coupling::VoidFractionModel voidFraction() const { return voidFraction_; }
+    const word& voidFractionName() const { return voidFractionModels[voidFraction_]; }
     //- DEM steps per gas step
     label couplingInterval() const { return couplingInterval_; }
     //- DEM steps per drag evaluation (the drag is held for them; divides couplingInterval)
     label dragInterval() const { return dragInterval_; }
     scalar demTimeStep() const { return demTimeStep_; }
-    momentumForm form() const { return form_; }
-    const word& formName() const { return momentumFormNames[label(form_)]; }
+    ::slagdem::coupling::InteractionModel form() const { return form_; }
+    const word& formName() const { return momentumForms[form_]; }
     scalar alphaMin() const { return alphaMin_; }
     const dictionary& swirlDict() const { return subDict("swirl"); }
 };

@@ -136,11 +136,8 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
 
     ::slagdem::coupling::CouplingSettings settings;
     settings.drag_law = coupling.dragLaw();
-    settings.model =
-        coupling.form() == Foam::slagdem::couplingProperties::momentumForm::A
-      ? ::slagdem::coupling::InteractionModel::A
-      : ::slagdem::coupling::InteractionModel::B;
-    settings.void_fraction = ::slagdem::coupling::parse_void_fraction_model(coupling.voidFraction());
+    settings.model = coupling.form();
+    settings.void_fraction = coupling.voidFraction();
     settings.interpolation = ::slagdem::coupling::Interpolation::Cell;
     settings.two_way = coupling.coupling() == Foam::slagdem::couplingProperties::couplingMode::twoWay;
     settings.dem_steps_per_gas_step = coupling.couplingInterval();

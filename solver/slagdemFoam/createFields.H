@@ -25,7 +25,7 @@ mesh.setFluxRequired(p.name());
 Foam::slagdem::couplingProperties coupling(mesh);
 
 Info<< "Coupling: " << coupling.couplingName() << ", DEM case " << coupling.demCase()
-    << ", drag law " << coupling.dragLaw() << ", void fraction " << coupling.voidFraction()
+    << ", drag law " << coupling.dragLaw() << ", void fraction " << coupling.voidFractionName()
     << ", " << coupling.couplingInterval() << " DEM steps of " << coupling.demTimeStep()
     << " s per gas step, momentum form " << coupling.formName()
     << ", alphaMin " << coupling.alphaMin() << nl << endl;

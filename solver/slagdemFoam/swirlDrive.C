@@ -10,13 +10,20 @@ namespace Foam
 namespace slagdem
 {
 
+const Enum<swirlDrive::driveType> swirlDrive::driveTypes
+({
+    {driveType::none, "none"},
+    {driveType::fixedForce, "fixedForce"},
+    {driveType::meanVelocity, "meanVelocity"},
+});
+
 swirlDrive::swirlDrive(const fvMesh& mesh, const dictionary& dict)
 :
     mesh_(mesh),
-    type_(dict.get<word>("type")),
+    type_(driveTypes.get("type", dict)),  // checked with the other entries (couplingProperties)
     eTheta_(mesh.nCells(), Zero)
 {
-    if (type_ == "meanVelocity")
+    if (type_ == driveType::meanVelocity)
     {
         holdTheta_ = true;
         Utheta_ = dict.get<scalar>("Utheta");
@@ -33,7 +40,7 @@ swirlDrive::swirlDrive(const fvMesh& mesh, const dictionary& dict)
         force_ = dict.lookupOrDefault<scalar>("force", 0.0);
         axialForce_ = dict.lookupOrDefault<scalar>("axialForce", 0.0);
     }
-    else if (type_ == "fixedForce")
+    else if (type_ == driveType::fixedForce)
     {
         force_ = dict.get<scalar>("force");
         axialForce_ = dict.lookupOrDefault<scalar>("axialForce", 0.0);
@@ -65,7 +72,7 @@ swirlDrive::swirlDrive(const fvMesh& mesh, const dictionary& dict)
         axialForce_ = d.get<scalar>("axialForce");
         Info<< "Swirl drive: force read from " << props.name() << endl;
     }
-    Info<< "Swirl drive: type " << type_;
+    Info<< "Swirl drive: type " << driveTypes[type_];
     if (holdTheta_)
     {
         Info<< ", target mean u_theta " << Utheta_ << " m/s";

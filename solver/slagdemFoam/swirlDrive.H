@@ -22,6 +22,7 @@
 
 #include "volFields.H"
 #include "fvMatrices.H"
+#include "Enum.H"
 
 namespace Foam
 {
@@ -30,8 +31,14 @@ namespace slagdem
 
 class swirlDrive
 {
+public:
+    enum class driveType { none, fixedForce, meanVelocity };
+    //- The names of the types (entry type)
+    static const Enum<driveType> driveTypes;
+
+private:
     const fvMesh& mesh_;
-    word type_;
+    driveType type_;
     bool holdTheta_ = false;
     bool holdAxial_ = false;
     scalar Utheta_ = 0;
@@ -49,7 +56,7 @@ class swirlDrive
 public:
     swirlDrive(const fvMesh& mesh, const dictionary& dict);
 
-    bool active() const { return type_ != "none"; }
+    bool active() const { return type_ != driveType::none; }
     //- The source per unit gas mass, f e_theta + f_z e_z [m/s^2], at the cells
     tmp<volVectorField::Internal> acceleration() const;
     //- Remember 1/A of the assembled momentum matrix (call before solving it)

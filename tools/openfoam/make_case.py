@@ -70,7 +70,7 @@ def coupling_properties(a):
         f'demCase          "{a.dem_case}";   // the DEM case (YAML), relative to this case\n'
         f'demOutput        "{a.dem_output}";        // the DEM run folder (as `slagdem run --out`)\n'
         f"coupling         {a.coupling};       // none | oneWay | twoWay\n"
-        f"dragLaw          {a.drag_law};  // SchillerNaumann | DiFelice | Gidaspow | KochHill | Beetstra\n"
+        f"dragLaw          {a.drag_law};  // a drag law of the coupling layer (coupling/README.md)\n"
         f"voidFraction     {a.void_fraction};     // centre | divided\n"
         f"couplingInterval {a.coupling_interval};        // DEM steps per gas step\n"
         f"dragInterval     {a.drag_interval};        // DEM steps per drag evaluation (divides couplingInterval)\n"
