@@ -5,7 +5,7 @@
 #include "Time.H"
 #include "OSspecific.H"
 
-#include <cmath>
+#include <sstream>
 #include <string>
 
 namespace Foam
@@ -68,6 +68,22 @@ E readChoice(const dictionary& dict, const word& key, const Enum<E>& choices)
     return choices.get(value);
 }
 
+// The shortest decimal form of x that reads back as x (for "set deltaT ...;")
+std::string exactly(const scalar x)
+{
+    for (int digits = 6; digits < 17; ++digits)
+    {
+        std::ostringstream s;
+        s.precision(digits);
+        s << x;
+        if (std::stod(s.str()) == x) return s.str();
+    }
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+}
+
 } // namespace
 
 const Enum<couplingProperties::couplingMode> couplingProperties::couplingModes
@@ -86,8 +102,8 @@ const Enum<cpl::InteractionModel> couplingProperties::momentumForms
     enumOf(cpl::kInteractionModels)
 );
 const wordList couplingProperties::entryNames(
-    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "demTimeStep",
-     "momentumForm", "alphaMin", "swirl", "demOutput", "dragInterval"});
+    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "momentumForm",
+     "alphaMin", "swirl", "demOutput", "dragInterval"});
 const wordList couplingProperties::swirlEntryNames(
     {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
 
@@ -120,6 +136,14 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     )
 {
     const dictionary& dict = *this;
+    if (dict.found("demTimeStep", keyType::LITERAL))
+    {
+        FatalIOErrorInFunction(dict)
+            << "entry 'demTimeStep' is not read any more: the time step is the DEM case's"
+            << " (time.dt of demCase), and the gas step is couplingInterval DEM steps of it" << nl
+            << "    remove demTimeStep from " << filePath() << " (and keep deltaT of"
+            << " system/controlDict = couplingInterval x time.dt)" << nl << exit(FatalIOError);
+    }
     checkKnown(dict, entryNames);
 
     // a missing entry is reported by OpenFOAM's own lookup ("Entry 'x' not found ...")
@@ -147,14 +171,6 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
             << dragInterval_ << nl << exit(FatalIOError);
     }
 
-    demTimeStep_ = dict.get<scalar>("demTimeStep");
-    if (!(demTimeStep_ > 0))
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'demTimeStep' (the DEM time step, s) must be > 0, not " << demTimeStep_
-            << nl << exit(FatalIOError);
-    }
-
     alphaMin_ = dict.get<scalar>("alphaMin");
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
     {
@@ -163,29 +179,7 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
             << alphaMin_ << nl << exit(FatalIOError);
     }
 
-    // the gas step must be exactly couplingInterval DEM steps
     const Time& runTime = mesh.time();
-    const scalar gasStep = runTime.deltaTValue();
-    const scalar ratio = gasStep/demTimeStep_;
-    const scalar n = std::round(ratio);
-    if (n < 1 || mag(ratio - n) > 1e-6*n)
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'demTimeStep' " << demTimeStep_
-            << " s does not divide the gas time step deltaT " << gasStep
-            << " s of system/controlDict (deltaT/demTimeStep = " << ratio << ")" << nl
-            << "    the gas step must be a whole number (couplingInterval) of DEM steps"
-            << nl << exit(FatalIOError);
-    }
-    if (label(n) != couplingInterval_)
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'couplingInterval' " << couplingInterval_
-            << " does not match the gas step: deltaT " << gasStep << " s of system/controlDict is "
-            << label(n) << " DEM steps of demTimeStep " << demTimeStep_ << " s" << nl
-            << "    set couplingInterval " << label(n) << "; or deltaT "
-            << couplingInterval_*demTimeStep_ << ";" << nl << exit(FatalIOError);
-    }
     if (runTime.controlDict().lookupOrDefault<Switch>("adjustTimeStep", false))
     {
         FatalIOErrorInFunction(runTime.controlDict())
@@ -207,6 +201,32 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     const dictionary& swirl = dict.subDict("swirl");
     checkKnown(swirl, swirlEntryNames);
     readChoice(swirl, "type", swirlDrive::driveTypes);
+}
+
+scalar couplingProperties::setGasTimeStep
+(
+    Time& runTime,
+    const scalar demDt,
+    const fileName& demPath
+) const
+{
+    const scalar gasDt = couplingInterval_*demDt;
+    const dictionary& control = runTime.controlDict();
+    const scalar deltaT = control.get<scalar>("deltaT");
+    if (!(mag(deltaT - gasDt) <= 1e-9*gasDt))
+    {
+        FatalIOErrorInFunction(control)
+            << "entry 'deltaT' " << exactly(deltaT).c_str() << " s of " << control.name()
+            << " is not the gas step of the coupled case: couplingInterval "
+            << couplingInterval_ << " (" << filePath() << ") DEM steps of time.dt "
+            << exactly(demDt).c_str() << " s (the DEM case " << demPath << ") = "
+            << exactly(gasDt).c_str() << " s" << nl
+            << "    set deltaT " << exactly(gasDt).c_str() << "; in " << control.name()
+            << " (the time step is the DEM case's: change time.dt there, or couplingInterval)"
+            << nl << exit(FatalIOError);
+    }
+    runTime.setDeltaT(gasDt, false);
+    return gasDt;
 }
 
 fileName couplingProperties::demCasePath(const Time& runTime) const

@@ -4,10 +4,11 @@
 // constant/couplingProperties: how the gas solver slagdemFoam is coupled to the DEM, and the
 // swirl drive. Every entry is read and checked when the solver starts, before its first step;
 // a missing, misspelt or invalid entry stops it with an OpenFOAM FatalIOError that names the
-// entry and, for a choice, the valid choices. The choices of the coupling layer (drag law, void
-// fraction, momentum form) are read with Foam::Enum lookups made from the coupling layer's
-// registries (coupling/include/slagdem/coupling/), so their names are spelt there only. The format
-// is described in solver/README.md.
+// entry and, for a choice, the valid choices. The choices of the coupling layer (drag law,
+// void fraction, momentum form) are read with Foam::Enum lookups made from the coupling layer's
+// registries (coupling/include/slagdem/coupling/), so their names are spelt there only. The time
+// step is the DEM case's: the gas step is couplingInterval DEM steps of its time.dt. The format is
+// described in solver/README.md.
 #ifndef slagdem_couplingProperties_H
 #define slagdem_couplingProperties_H
 
@@ -50,7 +51,6 @@ private:
     ::slagdem::coupling::VoidFractionModel voidFraction_;
     label couplingInterval_;
     label dragInterval_;
-    scalar demTimeStep_;
     ::slagdem::coupling::InteractionModel form_;
     scalar alphaMin_;
 
@@ -58,7 +58,7 @@ private:
     static void checkKnown(const dictionary& dict, const wordList& known);
 
 public:
-    //- Reads constant/couplingProperties and checks it against the gas time step
+    //- Reads constant/couplingProperties and checks it
     explicit couplingProperties(const fvMesh& mesh);
 
     //- The DEM case file (relative paths are relative to the case folder)
@@ -78,11 +78,16 @@ public:
     label couplingInterval() const { return couplingInterval_; }
     //- DEM steps per drag evaluation (the drag is held for them; divides couplingInterval)
     label dragInterval() const { return dragInterval_; }
-    scalar demTimeStep() const { return demTimeStep_; }
     ::slagdem::coupling::InteractionModel form() const { return form_; }
     const word& formName() const { return momentumForms[form_]; }
     scalar alphaMin() const { return alphaMin_; }
     const dictionary& swirlDict() const { return subDict("swirl"); }
+
+    //- The gas step of a coupled run: couplingInterval DEM steps of demDt (time.dt of the DEM
+    //  case demPath). deltaT of system/controlDict (which OpenFOAM's Time and utilities read) must
+    //  be that value (to round-off, relative 1e-9): otherwise a FatalIOError names the file, the
+    //  entry and the value to write. Then the gas runs with exactly this value (Time::setDeltaT).
+    scalar setGasTimeStep(Time& runTime, scalar demDt, const fileName& demPath) const;
 };
 
 } // namespace slagdem

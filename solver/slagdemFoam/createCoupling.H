@@ -65,12 +65,8 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
             << " in a coupled case the gas drives the particles: set body_force: {type: none}"
             << nl << exit(FatalIOError);
     }
-    if (mag(dem->dt() - coupling.demTimeStep()) > 1e-12*coupling.demTimeStep())
-    {
-        FatalIOErrorInFunction(cdict)
-            << "entry 'demTimeStep' " << coupling.demTimeStep() << " s differs from time.dt = "
-            << dem->dt() << " s of the DEM case " << demPath << nl << exit(FatalIOError);
-    }
+    // the time step is the DEM case's: the gas step is couplingInterval DEM steps
+    const scalar gasDeltaT = coupling.setGasTimeStep(runTime, dem->dt(), demPath);
 
     couplingMesh.reset(new Foam::slagdem::foamCellMesh(mesh));
     const scalar Rmesh = couplingMesh->wallRadius();
@@ -104,7 +100,7 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     }
     if (resuming)
     {
-        const scalar gasSteps0 = runTime.startTime().value()/runTime.deltaTValue();
+        const scalar gasSteps0 = runTime.startTime().value()/gasDeltaT;
         const double expected = std::round(gasSteps0)*coupling.couplingInterval();
         if (mag(gasSteps0 - std::round(gasSteps0)) > 1e-6 || double(dem->step_count()) != expected)
         {
@@ -142,7 +138,7 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     settings.two_way = coupling.coupling() == Foam::slagdem::couplingProperties::couplingMode::twoWay;
     settings.dem_steps_per_gas_step = coupling.couplingInterval();
     settings.dem_steps_per_drag = coupling.dragInterval();
-    settings.dem_dt = coupling.demTimeStep();
+    settings.dem_dt = dem->dt();
     settings.gas.density = rhoGas.value();
     settings.gas.viscosity = rhoGas.value()*gMax(laminarTransport.nu()().primitiveField());
 
@@ -195,13 +191,14 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     }
     Info<< "DEM: " << dem->name().c_str() << " from " << demPath << ", " << nParticles
         << " particles (volume " << particleVolume << " m^3), dt " << dem->dt()
-        << " s; run folder " << outDir << nl
+        << " s (the gas step: " << coupling.couplingInterval() << " DEM steps, " << gasDeltaT
+        << " s); run folder " << outDir << nl
         << "Coupling mesh: " << label(couplingMesh->n_cells()) << " cells, wall radius " << Rmesh
         << " m, z [" << couplingMesh->zMin() << ", " << couplingMesh->zMax() << "] m"
         << (couplingMesh->periodicZ() ? " periodic" : "") << nl
         << "Gas: rho " << settings.gas.density << " kg/m^3, mu " << settings.gas.viscosity
         << " Pa s" << nl << endl;
-    const scalar gasSteps = (runTime.endTime().value() - runTime.startTime().value())/runTime.deltaTValue();
+    const scalar gasSteps = (runTime.endTime().value() - runTime.startTime().value())/gasDeltaT;
     if (mag(gasSteps*coupling.couplingInterval() - scalar(dem->case_steps())) > 0.5)
     {
         Info<< "Note: the DEM case asks for " << dem->case_steps() << " steps; the gas run ("

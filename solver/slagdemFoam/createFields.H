@@ -26,8 +26,8 @@ Foam::slagdem::couplingProperties coupling(mesh);
 
 Info<< "Coupling: " << coupling.couplingName() << ", DEM case " << coupling.demCase()
     << ", drag law " << coupling.dragLaw() << ", void fraction " << coupling.voidFractionName()
-    << ", " << coupling.couplingInterval() << " DEM steps of " << coupling.demTimeStep()
-    << " s per gas step, momentum form " << coupling.formName()
+    << ", " << coupling.couplingInterval() << " DEM steps per gas step, momentum form "
+    << coupling.formName()
     << ", alphaMin " << coupling.alphaMin() << nl << endl;
 
 singlePhaseTransportModel laminarTransport(U, phi);

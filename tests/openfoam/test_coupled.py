@@ -180,6 +180,20 @@ class Quick(unittest.TestCase):
     def test_sp_sw(self):
         self.check_regime("sp-sw")
 
+    def test_gas_step_is_the_dem_cases(self):
+        """The gas runs with couplingInterval x time.dt of the DEM case: a deltaT in system/controlDict
+        that is that value to round-off gives the run of the exact one, byte for byte."""
+        exact = quick_case("nsp-nsw", "dt-exact")
+        rounded = quick_case("nsp-nsw", "dt-rounded", lambda d: set_control(d, deltaT="1.0000000001e-06"))
+        for d in (exact, rounded):
+            run([os.path.join(d, "Allrun")], d)
+        for f in ("U", "p", "alpha.gas", "Ksl", "Us", "uniform/time"):
+            with open(os.path.join(exact, END_TIME, f), "rb") as a, open(os.path.join(rounded, END_TIME, f), "rb") as b:
+                self.assertEqual(a.read(), b.read(), f)
+        for f in ("energy.csv", "final_state.csv"):
+            with open(os.path.join(exact, "dem", f), "rb") as a, open(os.path.join(rounded, "dem", f), "rb") as b:
+                self.assertEqual(a.read(), b.read(), f)
+
 
 def tighten_solvers(d, tolerance="1e-13"):
     """Linear solvers converged to round-off (absolute tolerance, relTol 0 everywhere)."""
@@ -532,8 +546,23 @@ class BadDemInput(unittest.TestCase):
         self.assertIn("divides couplingInterval 100", out)
 
     def test_dem_time_step_differs(self):
+        """The time step is the DEM case's: deltaT of system/controlDict must be couplingInterval x time.dt."""
         out = self.run_bad("demdt", self.edit_dem("time: {dt: 1e-08,", "time: {dt: 2e-08,"))
-        self.assertIn("entry 'demTimeStep' 1e-08 s differs from time.dt = 2e-08 s", out)
+        self.assertRegex(out, r"entry 'deltaT' 1e-06 s of \S*system/controlDict\S* is not the gas step of the "
+                              r"coupled case: couplingInterval 100 \(\S*constant/couplingProperties\S*\) DEM steps "
+                              r"of time.dt 2e-08 s \(the DEM case \S*dem.yaml\S*\) = 2e-06 s")
+        self.assertIn("set deltaT 2e-06;", out)
+
+    def test_coupling_interval_does_not_give_the_gas_step(self):
+        out = self.run_bad("interval", lambda d: (set_entry(d, "couplingInterval", "7"),
+                                                  set_entry(d, "dragInterval", "1")))
+        self.assertIn("entry 'deltaT' 1e-06 s of", out)
+        self.assertIn("couplingInterval 7", out)
+        self.assertIn("set deltaT 7e-08;", out)
+
+    def test_old_dem_time_step_entry(self):
+        out = self.run_bad("demtimestep", lambda d: set_entry(d, "couplingInterval", "100;\ndemTimeStep 1e-08"))
+        self.assertIn("entry 'demTimeStep' is not read any more", out)
 
     def test_existing_dem_output(self):
         out = self.run_bad("output", lambda d: os.makedirs(os.path.join(d, "dem", "old")))

@@ -271,15 +271,13 @@ class BadInput(unittest.TestCase):
         out = self.run_with("form", self.sub("momentumForm     B;", "momentumForm     C;"))
         self.assertIn("valid choices for momentumForm: A B", out)
 
-    def test_dem_step_does_not_divide_gas_step(self):
-        out = self.run_with("divide", self.sub("demTimeStep      1e-06;", "demTimeStep      3e-06;"))
-        self.assertIn("entry 'demTimeStep' 3e-06 s does not divide the gas time step deltaT 0.0001 s",
-                      out)
-
-    def test_coupling_interval_mismatch(self):
-        out = self.run_with("interval", self.sub("couplingInterval 100;", "couplingInterval 7;"))
-        self.assertIn("entry 'couplingInterval' 7 does not match the gas step", out)
-        self.assertIn("100 DEM steps", out)
+    def test_old_dem_time_step_entry(self):
+        """The time step is the DEM case's: a demTimeStep of an older couplingProperties is refused
+        (test_coupled.BadDemInput checks deltaT against couplingInterval x time.dt)."""
+        out = self.run_with("demtimestep", self.sub("couplingInterval 100;",
+                                                    "couplingInterval 100;\ndemTimeStep      1e-06;"))
+        self.assertIn("entry 'demTimeStep' is not read any more: the time step is the DEM case's", out)
+        self.assertIn("remove demTimeStep from", out)
 
     def test_missing_dem_case_when_coupled(self):
         out = self.run_with("demcase", self.sub("coupling         none;", "coupling         twoWay;"))

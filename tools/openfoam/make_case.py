@@ -8,16 +8,15 @@
         [--swirl meanVelocity --utheta 5 [--uz 0]] | [--swirl fixedForce --force 1]
         [--dt 1e-4 --end-time 0.01 --write-interval 0.01]
         [--coupling none --drag-law SchillerNaumann --void-fraction centre
-         --coupling-interval 100 --dem-time-step 1e-6 --momentum-form B --alpha-min 0.3
-         --dem-case dem.yaml]
+         --coupling-interval 100 --momentum-form B --alpha-min 0.3 --dem-case dem.yaml]
         [--alpha 1.0] [--ksl 0]
 
 Then, in DIR:  blockMesh && slagdemFoam   (with WM_PROJECT_DIR=/usr/share/openfoam, see
 solver/README.md). The gas defaults are the hot syngas of slagdem's coupled cases:
 rho = 5 kg/m^3, mu = 5e-5 Pa s (nu = 1e-5 m^2/s). --alpha and --ksl write uniform fields
 0/alpha.gas and 0/Ksl (without them the solver takes alpha = 1 and K_sl = 0). The DEM entries are
-those of constant/couplingProperties (solver/README.md); the default demTimeStep is the gas step
-over couplingInterval.
+those of constant/couplingProperties (solver/README.md). The time step of a coupled case is its DEM
+case's time.dt: --dt (deltaT) must then be --coupling-interval DEM steps of it (the solver checks).
 """
 import argparse
 import math
@@ -55,7 +54,6 @@ def field(path, obj, cls, dims, internal, wall):
 
 
 def coupling_properties(a):
-    dem_dt = a.dem_time_step if a.dem_time_step is not None else a.dt / a.coupling_interval
     swirl = [f"    type        {a.swirl};"]
     if a.swirl == "meanVelocity":
         swirl.append(f"    Utheta      {a.utheta:.12g};")
@@ -72,9 +70,8 @@ def coupling_properties(a):
         f"coupling         {a.coupling};       // none | oneWay | twoWay\n"
         f"dragLaw          {a.drag_law};  // a drag law of the coupling layer (coupling/README.md)\n"
         f"voidFraction     {a.void_fraction};     // centre | divided\n"
-        f"couplingInterval {a.coupling_interval};        // DEM steps per gas step\n"
+        f"couplingInterval {a.coupling_interval};        // DEM steps per gas step: deltaT = couplingInterval x time.dt of demCase\n"
         f"dragInterval     {a.drag_interval};        // DEM steps per drag evaluation (divides couplingInterval)\n"
-        f"demTimeStep      {dem_dt:.12g};   // s; couplingInterval x demTimeStep = deltaT\n"
         f"momentumForm     {a.momentum_form};          // A: -alpha grad(p), B: -grad(p) (Zhou et al. 2010)\n"
         f"alphaMin         {a.alpha_min:.12g};\n\n"
         "swirl\n{\n" + "\n".join(swirl) + "\n}\n")
@@ -90,13 +87,16 @@ def write_case(a):
         f.write(text)
 
     write_interval = a.write_interval if a.write_interval else a.end_time
+    # a coupled case's time step is its DEM case's (OpenFOAM's Time and utilities still read deltaT)
+    dt_note = ("   // = couplingInterval x time.dt of the DEM case (constant/couplingProperties)"
+               if a.coupling != "none" else "")
     foam_file(os.path.join(out, "system", "controlDict"), "dictionary", "controlDict", f"""\
 application     slagdemFoam;
 startFrom       latestTime;
 startTime       0;
 stopAt          endTime;
 endTime         {a.end_time:.12g};
-deltaT          {a.dt:.12g};
+deltaT          {a.dt:.12g};{dt_note}
 writeControl    adjustableRunTime;
 writeInterval   {write_interval:.12g};
 purgeWrite      0;
@@ -259,7 +259,6 @@ def parser():
     ap.add_argument("--void-fraction", default="centre")
     ap.add_argument("--coupling-interval", type=int, default=100)
     ap.add_argument("--drag-interval", type=int, default=1)
-    ap.add_argument("--dem-time-step", type=float, default=None)
     ap.add_argument("--momentum-form", default="B")
     ap.add_argument("--alpha-min", type=float, default=0.3)
     ap.add_argument("--alpha", type=float, default=None, help="uniform gas volume fraction")

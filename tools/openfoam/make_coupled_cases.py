@@ -113,7 +113,7 @@ def write(out, regime, variant, utheta):
             "--div-u", "Gauss linearUpwind grad(U)",
             "--coupling", "twoWay", "--dem-case", "dem.yaml", "--dem-output", "dem",
             "--drag-law", "DiFelice", "--void-fraction", v["void"],
-            "--coupling-interval", str(v["interval"]), "--drag-interval", str(v["drag"]), "--dem-time-step", f"{DEM_DT:g}",
+            "--coupling-interval", str(v["interval"]), "--drag-interval", str(v["drag"]),
             "--momentum-form", "B", "--alpha-min", "0.3", "--write-precision", "17"]
     if make_case.main(args) != 0:
         raise SystemExit(f"make_case failed for {out}")

@@ -58,7 +58,7 @@ struct CouplingSettings {
   // M: DEM steps per drag evaluation (divides N). The DEM is stepped N/M times by M dt; the drag of
   // each such step is evaluated at its start and acts for M dt (1: every DEM step).
   int dem_steps_per_drag = 1;
-  double dem_dt = 1e-8;               // dt [s]
+  double dem_dt = 1e-8;               // dt [s]: the DEM's own time step (slagdemFoam: time.dt of the DEM case)
   GasProperties gas;
   Vec3 gravity = Vec3::Zero();        // only for model B's buoyancy [m/s^2]
 };
