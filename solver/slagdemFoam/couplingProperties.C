@@ -3,6 +3,8 @@
 #include "couplingProperties.H"
 #include "swirlDrive.H"
 #include "Time.H"
+#include "IFstream.H"
+#include "HashTable.H"
 #include "OSspecific.H"
 
 #include <sstream>
@@ -84,6 +86,124 @@ std::string exactly(const scalar x)
     return s.str();
 }
 
+
+// ---- keys given twice
+// OpenFOAM's reader lets the last of two entries of the same key win. The file is read here as
+// OpenFOAM's tokenizer sees it (comments and strings as OpenFOAM reads them) and the keys of each
+// (sub-)dictionary are collected with their lines. Directives (#include, #remove, ...) and
+// $variables are stepped over: what an included file adds is not checked.
+
+struct keyScanner
+{
+    Istream& is;
+    const dictionary& dict;  // for the error
+    const fileName& path;
+
+    bool next(token& t)
+    {
+        is.read(t);
+        return is.good() && t.good();
+    }
+
+    static bool isPunct(const token& t, const token::punctuationToken p)
+    {
+        return t.isPunctuation() && t.pToken() == p;
+    }
+    static bool opens(const token& t)
+    {
+        return isPunct(t, token::BEGIN_BLOCK) || isPunct(t, token::BEGIN_LIST)
+            || isPunct(t, token::BEGIN_SQR);
+    }
+    static bool closes(const token& t)
+    {
+        return isPunct(t, token::END_BLOCK) || isPunct(t, token::END_LIST)
+            || isPunct(t, token::END_SQR);
+    }
+
+    // the rest of a value that started with t, up to its ';' (the '}' of the enclosing
+    // dictionary ends it too, and is put back for it)
+    void skipValue(token t)
+    {
+        label depth = 0;
+        do
+        {
+            if (opens(t)) ++depth;
+            else if (closes(t) && depth > 0) --depth;
+            else if (depth == 0 && isPunct(t, token::END_BLOCK))
+            {
+                is.putBack(t);
+                return;
+            }
+            else if (depth == 0 && isPunct(t, token::END_STATEMENT)) return;
+        } while (next(t));
+    }
+
+    // one argument of a directive: a token, or a bracketed group
+    void skipArgument()
+    {
+        token t;
+        if (!next(t)) return;
+        if (!opens(t)) return;
+        label depth = 1;
+        while (depth > 0 && next(t))
+        {
+            if (opens(t)) ++depth;
+            else if (closes(t)) --depth;
+        }
+    }
+
+    // the entries of a dictionary up to its '}' (or the end of the file); scope: "" or "swirl/"
+    void scan(const string& scope)
+    {
+        HashTable<label, string> lines;
+        token t;
+        while (next(t))
+        {
+            if (isPunct(t, token::END_BLOCK)) return;
+            if (isPunct(t, token::END_STATEMENT)) continue;
+            if (t.isWord() && t.wordToken().size() > 1 && t.wordToken()[0] == '#')
+            {
+                skipArgument();
+                continue;
+            }
+            if (!t.isWord() && !(t.isString() && !t.isVariable() && !t.isVerbatim()))
+            {
+                skipValue(t);  // not a keyword ($variable, ...): the statement
+                continue;
+            }
+            const string key(t.isWord() ? string(t.wordToken()) : t.stringToken());
+            const label line = t.lineNumber();
+            const auto seen = lines.cfind(key);
+            if (seen.found())
+            {
+                FatalIOErrorInFunction(dict)
+                    << "entry '" << (scope + key).c_str() << "' is given twice in "
+                    << path << ": at line " << *seen << " and at line " << line << nl
+                    << "    give each entry once (OpenFOAM would take the last one silently)"
+                    << nl << exit(FatalIOError);
+            }
+            lines.insert(key, line);
+            token value;
+            if (!next(value)) return;
+            if (isPunct(value, token::BEGIN_BLOCK))
+            {
+                scan(scope + key + "/");
+            }
+            else
+            {
+                skipValue(value);
+            }
+        }
+    }
+};
+
+void checkRepeatedKeys(const dictionary& dict, const fileName& path)
+{
+    IFstream is(path);
+    if (!is.good()) return;  // not a file of its own: nothing to scan
+    keyScanner{is, dict, path}.scan("");
+}
+
 } // namespace
 
 const Enum<couplingProperties::couplingMode> couplingProperties::couplingModes
@@ -136,6 +256,7 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     )
 {
     const dictionary& dict = *this;
+    checkRepeatedKeys(dict, filePath());
     if (dict.found("demTimeStep", keyType::LITERAL))
     {
         FatalIOErrorInFunction(dict)

@@ -3,8 +3,8 @@
 //
 // constant/couplingProperties: how the gas solver slagdemFoam is coupled to the DEM, and the
 // swirl drive. Every entry is read and checked when the solver starts, before its first step;
-// a missing, misspelt or invalid entry stops it with an OpenFOAM FatalIOError that names the
-// entry and, for a choice, the valid choices. The choices of the coupling layer (drag law,
+// a missing, misspelt, repeated or invalid entry stops it with an OpenFOAM FatalIOError that names
+// the entry and, for a choice, the valid choices. The choices of the coupling layer (drag law,
 // void fraction, momentum form) are read with Foam::Enum lookups made from the coupling layer's
 // registries (coupling/include/slagdem/coupling/), so their names are spelt there only. The time
 // step is the DEM case's: the gas step is couplingInterval DEM steps of its time.dt. The format is

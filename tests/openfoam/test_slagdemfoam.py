@@ -279,6 +279,33 @@ class BadInput(unittest.TestCase):
         self.assertIn("entry 'demTimeStep' is not read any more: the time step is the DEM case's", out)
         self.assertIn("remove demTimeStep from", out)
 
+    def test_entry_given_twice(self):
+        # OpenFOAM's reader would let the second win
+        out = self.run_with("twice", self.sub("alphaMin", "dragLaw          Gidaspow;\nalphaMin"))
+        self.assertRegex(out, r"entry 'dragLaw' is given twice in \S*constant/couplingProperties\S*: "
+                              r"at line 14 and at line 19")
+
+    def test_swirl_entry_given_twice(self):
+        out = self.run_with("twice-swirl", self.sub("    type        meanVelocity;",
+                                                    "    Utheta      3;\n    type        meanVelocity;"))
+        self.assertRegex(out, r"entry 'swirl/Utheta' is given twice in \S*couplingProperties\S*: "
+                              r"at line \d+ and at line \d+")
+
+    def test_comments_and_strings_are_not_entries(self):
+        """A key inside a comment or a string is not a second entry (the file is read as OpenFOAM's
+        tokenizer reads it): the solver starts."""
+        d = os.path.join(WORK, "bad-not-twice")
+        shutil.rmtree(d, ignore_errors=True)
+        shutil.copytree(self.base, d)
+        path = os.path.join(d, "constant", "couplingProperties")
+        with open(path) as f:
+            text = f.read()
+        with open(path, "w") as f:
+            f.write(text.replace("alphaMin", "// dragLaw Gidaspow;\n/* dragLaw\n KochHill; */\nalphaMin", 1)
+                    .replace('"dem.yaml"', '"dragLaw.yaml"', 1))
+        p = run([FOAM], d, check=False)
+        self.assertEqual(p.returncode, 0, p.stdout[-2000:])
+
     def test_missing_dem_case_when_coupled(self):
         out = self.run_with("demcase", self.sub("coupling         none;", "coupling         twoWay;"))
         self.assertIn("entry 'demCase'", out)
