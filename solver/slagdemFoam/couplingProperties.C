@@ -1,28 +1,48 @@
 // slagdem — CFD–DEM of char and ash particles at the slag wall of an entrained-flow gasifier.
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "couplingProperties.H"
+#include "swirlDrive.H"
 #include "Time.H"
+#include "IFstream.H"
+#include "HashTable.H"
 #include "OSspecific.H"
+
+#include <sstream>
+#include <string>
 
 namespace Foam
 {
 namespace slagdem
 {
 
-const wordList couplingProperties::couplingModeNames({"none", "oneWay", "twoWay"});
-const wordList couplingProperties::dragLawNames(
-    {"SchillerNaumann", "DiFelice", "Gidaspow", "KochHill", "Beetstra"});
-const wordList couplingProperties::voidFractionNames({"centre", "divided"});
-const wordList couplingProperties::momentumFormNames({"A", "B"});
-const wordList couplingProperties::swirlTypeNames({"none", "fixedForce", "meanVelocity"});
-const wordList couplingProperties::entryNames(
-    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "demTimeStep",
-     "momentumForm", "alphaMin", "swirl", "demOutput", "dragInterval"});
-const wordList couplingProperties::swirlEntryNames(
-    {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
-
 namespace
 {
+
+namespace cpl = ::slagdem::coupling;
+
+// A Foam::Enum of a registry of the coupling layer (choices.hpp)
+template<class E, std::size_t N>
+Enum<E> enumOf(const cpl::NamedChoice<E> (&registry)[N])
+{
+    Enum<E> e;
+    for (const auto& c : registry)
+    {
+        e.append({{c.value, c.name}});
+    }
+    return e;
+}
+
+// A Foam::Enum of names: the value of each is its position
+Enum<label> enumOf(const std::vector<std::string>& names)
+{
+    Enum<label> e;
+    for (std::size_t i = 0; i < names.size(); ++i)
+    {
+        e.append({{label(i), names[i].c_str()}});
+    }
+    return e;
+}
+
 // "a b c" for the messages
 std::string joined(const wordList& words)
 {
@@ -34,25 +54,178 @@ std::string joined(const wordList& words)
     }
     return s;
 }
-}
 
-word couplingProperties::readChoice
-(
-    const dictionary& dict,
-    const word& key,
-    const wordList& choices
-)
+// The value of entry key, which must be one of the names of choices
+template<class E>
+E readChoice(const dictionary& dict, const word& key, const Enum<E>& choices)
 {
     const word value(dict.get<word>(key));
     if (!choices.found(value))
     {
         FatalIOErrorInFunction(dict)
             << "entry '" << key << "': unknown choice '" << value << "'" << nl
-            << "    valid choices for " << key << ": " << joined(choices).c_str() << nl
+            << "    valid choices for " << key << ": " << joined(choices.names()).c_str() << nl
             << exit(FatalIOError);
     }
-    return value;
+    return choices.get(value);
 }
+
+// The shortest decimal form of x that reads back as x (for "set deltaT ...;")
+std::string exactly(const scalar x)
+{
+    for (int digits = 6; digits < 17; ++digits)
+    {
+        std::ostringstream s;
+        s.precision(digits);
+        s << x;
+        if (std::stod(s.str()) == x) return s.str();
+    }
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+}
+
+
+// ---- keys given twice
+// OpenFOAM's reader lets the last of two entries of the same key win. The file is read here as
+// OpenFOAM's tokenizer sees it (comments and strings as OpenFOAM reads them) and the keys of each
+// (sub-)dictionary are collected with their lines. Directives (#include, #remove, ...) and
+// $variables are stepped over: what an included file adds is not checked.
+
+struct keyScanner
+{
+    Istream& is;
+    const dictionary& dict;  // for the error
+    const fileName& path;
+
+    bool next(token& t)
+    {
+        is.read(t);
+        return is.good() && t.good();
+    }
+
+    static bool isPunct(const token& t, const token::punctuationToken p)
+    {
+        return t.isPunctuation() && t.pToken() == p;
+    }
+    static bool opens(const token& t)
+    {
+        return isPunct(t, token::BEGIN_BLOCK) || isPunct(t, token::BEGIN_LIST)
+            || isPunct(t, token::BEGIN_SQR);
+    }
+    static bool closes(const token& t)
+    {
+        return isPunct(t, token::END_BLOCK) || isPunct(t, token::END_LIST)
+            || isPunct(t, token::END_SQR);
+    }
+
+    // the rest of a value that started with t, up to its ';' (the '}' of the enclosing
+    // dictionary ends it too, and is put back for it)
+    void skipValue(token t)
+    {
+        label depth = 0;
+        do
+        {
+            if (opens(t)) ++depth;
+            else if (closes(t) && depth > 0) --depth;
+            else if (depth == 0 && isPunct(t, token::END_BLOCK))
+            {
+                is.putBack(t);
+                return;
+            }
+            else if (depth == 0 && isPunct(t, token::END_STATEMENT)) return;
+        } while (next(t));
+    }
+
+    // one argument of a directive: a token, or a bracketed group
+    void skipArgument()
+    {
+        token t;
+        if (!next(t)) return;
+        if (!opens(t)) return;
+        label depth = 1;
+        while (depth > 0 && next(t))
+        {
+            if (opens(t)) ++depth;
+            else if (closes(t)) --depth;
+        }
+    }
+
+    // the entries of a dictionary up to its '}' (or the end of the file); scope: "" or "swirl/"
+    void scan(const string& scope)
+    {
+        HashTable<label, string> lines;
+        token t;
+        while (next(t))
+        {
+            if (isPunct(t, token::END_BLOCK)) return;
+            if (isPunct(t, token::END_STATEMENT)) continue;
+            if (t.isWord() && t.wordToken().size() > 1 && t.wordToken()[0] == '#')
+            {
+                skipArgument();
+                continue;
+            }
+            if (!t.isWord() && !(t.isString() && !t.isVariable() && !t.isVerbatim()))
+            {
+                skipValue(t);  // not a keyword ($variable, ...): the statement
+                continue;
+            }
+            const string key(t.isWord() ? string(t.wordToken()) : t.stringToken());
+            const label line = t.lineNumber();
+            const auto seen = lines.cfind(key);
+            if (seen.found())
+            {
+                FatalIOErrorInFunction(dict)
+                    << "entry '" << (scope + key).c_str() << "' is given twice in "
+                    << path << ": at line " << *seen << " and at line " << line << nl
+                    << "    give each entry once (OpenFOAM would take the last one silently)"
+                    << nl << exit(FatalIOError);
+            }
+            lines.insert(key, line);
+            token value;
+            if (!next(value)) return;
+            if (isPunct(value, token::BEGIN_BLOCK))
+            {
+                scan(scope + key + "/");
+            }
+            else
+            {
+                skipValue(value);
+            }
+        }
+    }
+};
+
+void checkRepeatedKeys(const dictionary& dict, const fileName& path)
+{
+    IFstream is(path);
+    if (!is.good()) return;  // not a file of its own: nothing to scan
+    keyScanner{is, dict, path}.scan("");
+}
+
+} // namespace
+
+const Enum<couplingProperties::couplingMode> couplingProperties::couplingModes
+({
+    {couplingMode::none, "none"},
+    {couplingMode::oneWay, "oneWay"},
+    {couplingMode::twoWay, "twoWay"},
+});
+const Enum<label> couplingProperties::dragLaws(enumOf(cpl::drag_law_names()));
+const Enum<cpl::VoidFractionModel> couplingProperties::voidFractionModels
+(
+    enumOf(cpl::kVoidFractionModels)
+);
+const Enum<cpl::InteractionModel> couplingProperties::momentumForms
+(
+    enumOf(cpl::kInteractionModels)
+);
+const wordList couplingProperties::entryNames(
+    {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "momentumForm",
+     "alphaMin", "swirl", "demOutput", "dragInterval"});
+const wordList couplingProperties::swirlEntryNames(
+    {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
 
 void couplingProperties::checkKnown(const dictionary& dict, const wordList& known)
 {
@@ -83,15 +256,24 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     )
 {
     const dictionary& dict = *this;
+    checkRepeatedKeys(dict, filePath());
+    if (dict.found("demTimeStep", keyType::LITERAL))
+    {
+        FatalIOErrorInFunction(dict)
+            << "entry 'demTimeStep' is not read any more: the time step is the DEM case's"
+            << " (time.dt of demCase), and the gas step is couplingInterval DEM steps of it" << nl
+            << "    remove demTimeStep from " << filePath() << " (and keep deltaT of"
+            << " system/controlDict = couplingInterval x time.dt)" << nl << exit(FatalIOError);
+    }
     checkKnown(dict, entryNames);
 
     // a missing entry is reported by OpenFOAM's own lookup ("Entry 'x' not found ...")
     demCase_ = dict.get<fileName>("demCase");
     demOutput_ = dict.get<fileName>("demOutput");
-    coupling_ = couplingMode(couplingModeNames.find(readChoice(dict, "coupling", couplingModeNames)));
-    dragLaw_ = readChoice(dict, "dragLaw", dragLawNames);
-    voidFraction_ = readChoice(dict, "voidFraction", voidFractionNames);
-    form_ = momentumForm(momentumFormNames.find(readChoice(dict, "momentumForm", momentumFormNames)));
+    coupling_ = readChoice(dict, "coupling", couplingModes);
+    dragLaw_ = dragLaws[readChoice(dict, "dragLaw", dragLaws)];
+    voidFraction_ = readChoice(dict, "voidFraction", voidFractionModels);
+    form_ = readChoice(dict, "momentumForm", momentumForms);
 
     couplingInterval_ = dict.get<label>("couplingInterval");
     if (couplingInterval_ < 1)
@@ -110,14 +292,6 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
             << dragInterval_ << nl << exit(FatalIOError);
     }
 
-    demTimeStep_ = dict.get<scalar>("demTimeStep");
-    if (!(demTimeStep_ > 0))
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'demTimeStep' (the DEM time step, s) must be > 0, not " << demTimeStep_
-            << nl << exit(FatalIOError);
-    }
-
     alphaMin_ = dict.get<scalar>("alphaMin");
     if (!(alphaMin_ > 0 && alphaMin_ < 1))
     {
@@ -126,29 +300,7 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
             << alphaMin_ << nl << exit(FatalIOError);
     }
 
-    // the gas step must be exactly couplingInterval DEM steps
     const Time& runTime = mesh.time();
-    const scalar gasStep = runTime.deltaTValue();
-    const scalar ratio = gasStep/demTimeStep_;
-    const scalar n = std::round(ratio);
-    if (n < 1 || mag(ratio - n) > 1e-6*n)
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'demTimeStep' " << demTimeStep_
-            << " s does not divide the gas time step deltaT " << gasStep
-            << " s of system/controlDict (deltaT/demTimeStep = " << ratio << ")" << nl
-            << "    the gas step must be a whole number (couplingInterval) of DEM steps"
-            << nl << exit(FatalIOError);
-    }
-    if (label(n) != couplingInterval_)
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'couplingInterval' " << couplingInterval_
-            << " does not match the gas step: deltaT " << gasStep << " s of system/controlDict is "
-            << label(n) << " DEM steps of demTimeStep " << demTimeStep_ << " s" << nl
-            << "    set couplingInterval " << label(n) << "; or deltaT "
-            << couplingInterval_*demTimeStep_ << ";" << nl << exit(FatalIOError);
-    }
     if (runTime.controlDict().lookupOrDefault<Switch>("adjustTimeStep", false))
     {
         FatalIOErrorInFunction(runTime.controlDict())
@@ -169,7 +321,33 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
 
     const dictionary& swirl = dict.subDict("swirl");
     checkKnown(swirl, swirlEntryNames);
-    readChoice(swirl, "type", swirlTypeNames);
+    readChoice(swirl, "type", swirlDrive::driveTypes);
+}
+
+scalar couplingProperties::setGasTimeStep
+(
+    Time& runTime,
+    const scalar demDt,
+    const fileName& demPath
+) const
+{
+    const scalar gasDt = couplingInterval_*demDt;
+    const dictionary& control = runTime.controlDict();
+    const scalar deltaT = control.get<scalar>("deltaT");
+    if (!(mag(deltaT - gasDt) <= 1e-9*gasDt))
+    {
+        FatalIOErrorInFunction(control)
+            << "entry 'deltaT' " << exactly(deltaT).c_str() << " s of " << control.name()
+            << " is not the gas step of the coupled case: couplingInterval "
+            << couplingInterval_ << " (" << filePath() << ") DEM steps of time.dt "
+            << exactly(demDt).c_str() << " s (the DEM case " << demPath << ") = "
+            << exactly(gasDt).c_str() << " s" << nl
+            << "    set deltaT " << exactly(gasDt).c_str() << "; in " << control.name()
+            << " (the time step is the DEM case's: change time.dt there, or couplingInterval)"
+            << nl << exit(FatalIOError);
+    }
+    runTime.setDeltaT(gasDt, false);
+    return gasDt;
 }
 
 fileName couplingProperties::demCasePath(const Time& runTime) const
