@@ -1,4 +1,5 @@
 #include "slagdem/analysis/metrics.hpp"
+#include "slagdem/io/csv.hpp"
 #include "slagdem/neighbor.hpp"
 
 #include <algorithm>
@@ -337,17 +338,8 @@ std::vector<Impact> read_impacts(const std::string& path) {
   if (!in) return out;
   std::string line;
   if (!std::getline(in, line)) return out;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string c;
-    std::istringstream ss(l);
-    while (std::getline(ss, c, ',')) {
-      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-      cells.push_back(c);
-    }
-    return cells;
-  };
-  const std::vector<std::string> head = split(line);
+
+  const std::vector<std::string> head = io::split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t k = 0; k < head.size(); ++k) col[head[k]] = k;
   for (const char* need : {"id", "time", "normal_speed", "tangential_speed"})
@@ -356,7 +348,7 @@ std::vector<Impact> read_impacts(const std::string& path) {
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> c = split(line);
+    const std::vector<std::string> c = io::split_csv_line(line);
     if (c.size() != head.size())
       throw io::InputError(fmt::format("{}:{}: {} fields, the header has {}", path, lineno, c.size(), head.size()));
     auto num = [&](const char* name, double dflt) {

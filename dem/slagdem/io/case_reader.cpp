@@ -47,17 +47,6 @@ std::size_t levenshtein(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-template <class R>
-std::string join(const R& items) {
-  std::string s;
-  bool first = true;
-  for (const auto& x : items) {
-    if (!first) s += ", ";
-    s += x;
-    first = false;
-  }
-  return s;
-}
 
 // "did you mean 'x'? " for the valid name nearest to `key` (edit distance, or containment), else "".
 std::string suggestion(std::string_view key, const Keys& valid) {
@@ -234,14 +223,14 @@ class Section {
     if (!node || node->IsNull()) return;
     const std::string p = path_.empty() ? std::string("(top level)") : path_;
     if (!node->IsMap())
-      r.fail(*node, p, fmt::format("expected a map of keys, got {}", describe(*node)), "valid keys: " + join(keys_));
+      r.fail(*node, p, fmt::format("expected a map of keys, got {}", describe(*node)), fmt::format("valid keys: {}", fmt::join(keys_, ", ")));
     for (auto it = node->begin(); it != node->end(); ++it) {
       const YAML::Node k = it->first;
-      if (!k.IsScalar()) r.fail(k, p, "a key must be a plain name", "valid keys: " + join(keys_));
+      if (!k.IsScalar()) r.fail(k, p, "a key must be a plain name", fmt::format("valid keys: {}", fmt::join(keys_, ", ")));
       const std::string key = k.Scalar();
       if (std::find(keys_.begin(), keys_.end(), key) == keys_.end())
         throw InputError(fmt::format("{}: unknown key '{}' {}; {}valid keys: {}", r.where(k, sub(key)), key, context,
-                                     suggestion(key, keys_), join(keys_)));
+                                     suggestion(key, keys_), fmt::join(keys_, ", ")));
       for (const auto& f : fields_)
         if (f.key == key)
           r.fail(k, sub(key), fmt::format("key '{}' repeated (first at {})", key, r.where(f.k, sub(key))),
@@ -304,7 +293,7 @@ class Section {
   std::string choice(std::string_view key, std::string def, const C& choices) const {
     const YAML::Node* v = find(key);
     if (!v) return def;
-    const std::string allowed = "valid: " + join(choices);
+    const std::string allowed = fmt::format("valid: {}", fmt::join(choices, ", "));
     const std::string s = as_text(r_, *v, at(key), sub(key), allowed);
     if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
       const Keys names(choices.begin(), choices.end());
@@ -384,7 +373,7 @@ class TableReader {
   std::string materials_list() const {
     std::vector<std::string> names;
     for (const auto& m : c_.materials) names.push_back(m.name);
-    return "materials: " + join(names);
+    return fmt::format("materials: {}", fmt::join(names, ", "));
   }
 
   // One key by its row: absent -> the value in the Case stays (its default).
@@ -423,7 +412,7 @@ class TableReader {
   // materials: a non-empty map name -> the keys of materials.<name>
   void read_materials(const Section& top, const Key& k) {
     const std::string entry = entry_path(k);
-    const std::string mats_allowed = fmt::format("a map of material name -> {{{}}}", join(names_in(entry)));
+    const std::string mats_allowed = fmt::format("a map of material name -> {{{}}}", fmt::join(names_in(entry), ", "));
     const YAML::Node* mats = top.find(k.path);
     if (!mats) top.missing(k.path, "give " + mats_allowed);
     if (!mats->IsMap() || mats->size() == 0)
@@ -453,7 +442,7 @@ class TableReader {
     std::vector<std::string> shown;  // "pair: A-B, restitution, ..."
     for (const Key* e : keys_in(entry))
       shown.push_back(e->kind == Kind::pair ? fmt::format("{}: {}", e->name(), e->unit) : std::string(e->name()));
-    const std::string int_keys_text = join(shown);
+    const std::string int_keys_text = fmt::format("{}", fmt::join(shown, ", "));
     const std::string mats_list = materials_list();
     const YAML::Node* ints = top.find(k.path);
     if (!ints) top.missing(k.path, fmt::format("give a list of entries {{{}}}", int_keys_text));
@@ -646,7 +635,7 @@ std::vector<Override> apply_overrides(YAML::Node& root, const std::vector<std::s
           }
         }
         if (!entry)
-          throw bad(fmt::format("no interaction entry with pair '{}'; pairs in the case: {}", part, join(pairs)));
+          throw bad(fmt::format("no interaction entry with pair '{}'; pairs in the case: {}", part, fmt::join(pairs, ", ")));
         cur.reset(*entry);
         cur_path += "." + written;
         continue;

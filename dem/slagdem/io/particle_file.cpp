@@ -1,4 +1,5 @@
 #include "slagdem/io/particle_file.hpp"
+#include "slagdem/io/csv.hpp"
 
 #include <algorithm>
 #include <array>
@@ -22,18 +23,6 @@ namespace {
 constexpr const char* kColumns[] = {"id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "radius", "material"};
 constexpr int kNumColumns = 12;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  for (auto& s : out) {
-    while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.pop_back();
-    while (!s.empty() && s.front() == ' ') s.erase(s.begin());
-  }
-  return out;
-}
 
 // Pairs that overlap by more than the overlap guard allows (a saved state has contacts, but not
 // deeper ones than a run accepts); `lines` are the rows' line numbers. The pairs that overlap at
@@ -94,7 +83,7 @@ Particles parse_particle_stream(std::istream& in, const std::string& path, const
     throw fail(1, "empty particle file; expected the header id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material");
   }
   ++lineno;
-  const std::vector<std::string> head = split(line);
+  const std::vector<std::string> head = split_csv_line(line);
   std::string expected;
   for (int k = 0; k < kNumColumns; ++k) {
     if (k) expected += ',';
@@ -117,7 +106,7 @@ Particles parse_particle_stream(std::istream& in, const std::string& path, const
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split_csv_line(line);
     if (static_cast<int>(cells.size()) != kNumColumns)
       throw fail(1, fmt::format("row has {} values; expected {} ({})", cells.size(), kNumColumns, expected));
     std::array<double, 11> vals{};
@@ -143,6 +132,9 @@ Particles parse_particle_stream(std::istream& in, const std::string& path, const
     }
     const double r = vals[10];
     if (!(r > 0.0)) throw fail(11, fmt::format("radius {} must be > 0", r));
+    if (periodic && 2.0 * r > lz)  // (as the case reader refuses particles.radius)
+      throw fail(11, fmt::format("particle {} of radius {} m is wider than the periodic height: its diameter {} m is more "
+                                 "than domain.z_max - domain.z_min = {} m", id, r, 2.0 * r, lz));
     const int m = c.material_index(cells[11]);
     if (m < 0) {
       std::string names;
