@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slagdem/io/case_reader.hpp"
+#include "slagdem/io/csv.hpp"
 #include "slagdem/io/output.hpp"
 
 extern char** environ;
@@ -34,24 +35,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- small text helpers -----------------------------------------------------------------------
 
-std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : std::string("null"); }
 std::string csvnum(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : std::string("nan"); }
-
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(c));
-        else o += c;
-    }
-  }
-  return o + "\"";
-}
 
 std::string csvq(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -60,48 +44,28 @@ std::string csvq(const std::string& s) {
   return o + "\"";
 }
 
-std::vector<std::string> csv_split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  out.push_back(cell);
-  return out;
-}
 
-std::string stats_json(const Stats& s) {
-  return fmt::format("{{\"n\": {}, \"mean\": {}, \"std\": {}, \"min\": {}, \"median\": {}, \"max\": {}}}", s.n,
-                     num(s.mean), num(s.std), num(s.min), num(s.median), num(s.max));
+using Json = nlohmann::ordered_json;
+
+// a number of analysis.json: 10 significant digits (as the CSVs), null when not finite
+Json jnum(double x) { return std::isfinite(x) ? Json(std::strtod(fmt::format("{:.10g}", x).c_str(), nullptr)) : Json(nullptr); }
+
+Json stats_json(const Stats& s) {
+  return {{"n", s.n}, {"mean", jnum(s.mean)}, {"std", jnum(s.std)}, {"min", jnum(s.min)}, {"median", jnum(s.median)},
+          {"max", jnum(s.max)}};
 }
 
 template <class T>
-std::string list_json(const std::vector<T>& v) {
-  std::string o = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) o += ", ";
-    if constexpr (std::is_floating_point_v<T>) o += num(v[i]);
-    else o += fmt::format("{}", v[i]);
+Json list_json(const std::vector<T>& v) {
+  Json o = Json::array();
+  for (const T& x : v) {
+    if constexpr (std::is_floating_point_v<T>) o.push_back(jnum(x));
+    else o.push_back(x);
   }
-  return o + "]";
+  return o;
 }
 
-std::string hist_json(const Histogram& h) {
-  return fmt::format("{{\"edges\": {}, \"counts\": {}}}", list_json(h.edges), list_json(h.counts));
-}
+Json hist_json(const Histogram& h) { return {{"edges", list_json(h.edges)}, {"counts", list_json(h.counts)}}; }
 
 std::string hist_csv(const Histogram& h) {
   std::string o = "bin_lo,bin_hi,count\n";
@@ -250,7 +214,7 @@ EnergySeries read_energy(const std::string& path) {
   if (!in) return e;
   std::string line;
   if (!std::getline(in, line)) return e;
-  const std::vector<std::string> head = csv_split(line);
+  const std::vector<std::string> head = io::split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t k = 0; k < head.size(); ++k) col[head[k]] = k;
   for (const char* need : {"step", "time", "kinetic_energy"})
@@ -259,7 +223,7 @@ EnergySeries read_energy(const std::string& path) {
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> c = csv_split(line);
+    const std::vector<std::string> c = io::split_csv_line(line);
     if (c.size() != head.size())
       throw InputError(fmt::format("{}:{}: {} fields, the header has {}", path, lineno, c.size(), head.size()));
     auto val = [&](const char* name) {
@@ -435,67 +399,103 @@ void write_analysis(const RunAnalysis& r, const std::string& out_dir) {
     const Layer& L = a.layer;
     const Equilibrium& q = r.eq;
     const ImpactSummary& im = r.imp;
-    std::string j = "{\n";
-    j += fmt::format("  \"run\": {{\"dir\": {}, \"name\": {}, \"t_star\": {}, \"dt\": {}}},\n", jstr(r.dir), jstr(r.name),
-                     num(r.t_star), num(r.dt));
-    j += fmt::format("  \"frame\": {{\"kind\": {}, \"note\": {}, \"requested\": {}, \"source\": {}, \"step\": {}, \"time\": {}, \"t_over_tstar\": {}}},\n",
-                     jstr(frame_kind_name(r.frame)), jstr(r.note), r.frame.kind == FrameChoice::Kind::final_state ? "null" : num(r.frame.value),
-                     jstr(r.snap.source), r.snap.step, num(r.snap.time),
-                     num(r.t_star > 0 && r.snap.time >= 0 ? r.snap.time / r.t_star : kNaN));
-    j += fmt::format("  \"options\": {{\"bins\": {}, \"bin_width_diameters\": {}, \"near_wall_width\": {}, \"contact_tolerance\": {}, "
-                     "\"coverage_cells_per_radius\": {}, \"impact_speed_bins\": {}, \"impact_angle_bin_deg\": {}}},\n",
-                     r.opts.bins, num(r.opts.bin_width), num(ctx.near_wall_width), num(r.opts.contact_tolerance),
-                     r.opts.coverage_cells_per_radius, r.opts.impact_speed_bins, num(r.opts.impact_angle_bin));
-    j += fmt::format("  \"geometry\": {{\"cylinder_radius\": {}, \"z_min\": {}, \"z_max\": {}, \"periodic_z\": {}, \"cutoff_radius\": {}, "
-                     "\"swirl\": {}, \"particle_radius\": {}, \"diameter\": {}, \"near_wall_width\": {}}},\n",
-                     num(ctx.rc), num(ctx.z_min), num(ctx.z_max), ctx.periodic ? "true" : "false", num(ctx.cutoff_radius),
-                     ctx.swirl ? "true" : "false", num(ctx.radius), num(d), num(ctx.near_wall_width));
-    j += fmt::format("  \"regions\": {{\"particles\": {}, \"in_body_force_region\": {}, \"in_near_wall_region\": {}, \"touching_wall\": {}}},\n",
-                     a.n, a.in_body_force_region, a.in_near_wall_region, a.touching_wall);
-    j += fmt::format("  \"layer\": {{\"near_wall_particles\": {}, \"h90\": {}, \"h_half\": {}, \"h_half_found\": {}, \"h_connected\": {}, "
-                     "\"extent_connected\": {}, \"connected_particles\": {}, \"layers_h90\": {}, \"layers_half\": {}, "
-                     "\"layers_connected\": {}, \"layers_peaks\": {}, \"peak_solid_fraction\": {}, \"peak_solid_fraction_s\": {}, "
-                     "\"first_layer_solid_fraction\": {}, \"first_layer_void_fraction\": {}, \"wall_coverage\": {}}},\n",
-                     L.near_wall_particles, num(L.h90), num(L.h_half), L.h_half_found ? "true" : "false", num(L.h_connected),
-                     num(L.extent_connected), L.connected_particles, num(L.layers_h90), num(L.layers_half),
-                     num(L.layers_connected), L.layers_peaks, num(L.peak_solid_fraction), num(L.peak_solid_fraction_s),
-                     num(L.first_layer_solid_fraction), num(L.first_layer_void_fraction), num(L.coverage));
-    j += fmt::format("  \"coordination\": {{\"pair_contacts\": {}, \"cylinder_contacts\": {}, \"plane_contacts\": {}, \"mean\": {}, "
-                     "\"wall_contacts_per_particle\": {}, \"mean_touching\": {}, \"rattlers\": {}, \"histogram\": {}}},\n",
-                     a.contacts.pairs.size(), a.contacts.cylinder_contacts, a.contacts.plane_contact_total, num(a.coordination),
-                     num(a.wall_contacts_per_particle), num(a.coordination_touching), a.rattlers, list_json(a.coordination_hist));
-    std::string sizes = "[";
-    for (std::size_t k = 0; k < a.cluster_size_hist.size(); ++k)
-      sizes += fmt::format("{}[{}, {}]", k ? ", " : "", a.cluster_size_hist[k].first, a.cluster_size_hist[k].second);
-    sizes += "]";
-    j += fmt::format("  \"clusters\": {{\"count\": {}, \"largest\": {}, \"mean_size\": {}, \"weight_mean_size\": {}, \"share_in_clusters\": {}, "
-                     "\"wall_connected\": {}, \"size_distribution\": {}}},\n",
-                     a.cluster_count, a.largest_cluster, num(a.mean_cluster_size), num(a.weight_mean_cluster_size),
-                     num(a.share_in_clusters), a.wall_connected_clusters, sizes);
-    j += fmt::format("  \"impacts\": {{\"count\": {}, \"cylinder\": {}, \"planes\": {}, \"speed\": {}, \"normal_speed\": {}, "
-                     "\"tangential_speed\": {}, \"angle_deg\": {}, \"t_over_tstar\": {}, \"speed_histogram\": {}, \"angle_histogram\": {}}},\n",
-                     im.n, im.n_cylinder, im.n_planes, stats_json(im.speed), stats_json(im.normal_speed),
-                     stats_json(im.tangential_speed), stats_json(im.angle), stats_json(im.time_tstar), hist_json(im.speed_hist),
-                     hist_json(im.angle_hist));
-    j += "  \"energy_regions\": [";
-    for (std::size_t k = 0; k < a.energy.size(); ++k)
-      j += fmt::format("{}{{\"region\": {}, \"particles\": {}, \"translational\": {}, \"rotational\": {}}}", k ? ", " : "",
-                       jstr(a.energy[k].name), a.energy[k].count, num(a.energy[k].translational), num(a.energy[k].rotational));
-    j += "],\n";
-    j += fmt::format("  \"equilibrium\": {{\"reached\": {}, \"reason\": {}, \"t_eq_over_tstar\": {}, \"mean\": {}, \"std\": {}, "
-                     "\"k_max\": {}, \"mean_over_max\": {}, \"std_over_max\": {}, \"drift\": {}, \"cv\": {}, \"samples\": {}, "
-                     "\"at_rest\": {}, \"method\": {{\"window_tstar\": {}, \"drift_tolerance\": {}, \"cv_tolerance\": {}, "
-                     "\"floor\": {}, \"min_samples\": {}}}}},\n",
-                     q.reached ? "true" : "false", jstr(q.reason), q.reached ? num(q.t_eq) : "null", q.reached ? num(q.mean) : "null",
-                     q.reached ? num(q.std) : "null", num(q.k_max), q.reached && q.k_max > 0 ? num(q.mean / q.k_max) : "null",
-                     q.reached && q.k_max > 0 ? num(q.std / q.k_max) : "null", num(q.drift), num(q.cv), q.samples,
-                     q.at_rest ? "true" : "false", num(r.eq_opts.window), num(r.eq_opts.drift_tolerance),
-                     num(r.eq_opts.cv_tolerance), num(r.eq_opts.floor), r.eq_opts.min_samples);
-    j += "  \"metrics\": {";
-    for (std::size_t k = 0; k < r.metrics.size(); ++k)
-      j += fmt::format("{}\n    {}: {}", k ? "," : "", jstr(r.metrics[k].key), num(r.metrics[k].value));
-    j += "\n  }\n}\n";
-    put("analysis.json", j);
+    Json j;
+    j["run"] = {{"dir", r.dir}, {"name", r.name}, {"t_star", jnum(r.t_star)}, {"dt", jnum(r.dt)}};
+    j["frame"] = {{"kind", frame_kind_name(r.frame)},
+                  {"note", r.note},
+                  {"requested", r.frame.kind == FrameChoice::Kind::final_state ? Json(nullptr) : jnum(r.frame.value)},
+                  {"source", r.snap.source},
+                  {"step", r.snap.step},
+                  {"time", jnum(r.snap.time)},
+                  {"t_over_tstar", jnum(r.t_star > 0 && r.snap.time >= 0 ? r.snap.time / r.t_star : kNaN)}};
+    j["options"] = {{"bins", r.opts.bins},
+                    {"bin_width_diameters", jnum(r.opts.bin_width)},
+                    {"near_wall_width", jnum(ctx.near_wall_width)},
+                    {"contact_tolerance", jnum(r.opts.contact_tolerance)},
+                    {"coverage_cells_per_radius", r.opts.coverage_cells_per_radius},
+                    {"impact_speed_bins", r.opts.impact_speed_bins},
+                    {"impact_angle_bin_deg", jnum(r.opts.impact_angle_bin)}};
+    j["geometry"] = {{"cylinder_radius", jnum(ctx.rc)},   {"z_min", jnum(ctx.z_min)},
+                     {"z_max", jnum(ctx.z_max)},          {"periodic_z", ctx.periodic},
+                     {"cutoff_radius", jnum(ctx.cutoff_radius)}, {"swirl", ctx.swirl},
+                     {"particle_radius", jnum(ctx.radius)}, {"diameter", jnum(d)},
+                     {"near_wall_width", jnum(ctx.near_wall_width)}};
+    j["regions"] = {{"particles", a.n},
+                    {"in_body_force_region", a.in_body_force_region},
+                    {"in_near_wall_region", a.in_near_wall_region},
+                    {"touching_wall", a.touching_wall}};
+    j["layer"] = {{"near_wall_particles", L.near_wall_particles},
+                  {"h90", jnum(L.h90)},
+                  {"h_half", jnum(L.h_half)},
+                  {"h_half_found", L.h_half_found},
+                  {"h_connected", jnum(L.h_connected)},
+                  {"extent_connected", jnum(L.extent_connected)},
+                  {"connected_particles", L.connected_particles},
+                  {"layers_h90", jnum(L.layers_h90)},
+                  {"layers_half", jnum(L.layers_half)},
+                  {"layers_connected", jnum(L.layers_connected)},
+                  {"layers_peaks", L.layers_peaks},
+                  {"peak_solid_fraction", jnum(L.peak_solid_fraction)},
+                  {"peak_solid_fraction_s", jnum(L.peak_solid_fraction_s)},
+                  {"first_layer_solid_fraction", jnum(L.first_layer_solid_fraction)},
+                  {"first_layer_void_fraction", jnum(L.first_layer_void_fraction)},
+                  {"wall_coverage", jnum(L.coverage)}};
+    j["coordination"] = {{"pair_contacts", a.contacts.pairs.size()},
+                         {"cylinder_contacts", a.contacts.cylinder_contacts},
+                         {"plane_contacts", a.contacts.plane_contact_total},
+                         {"mean", jnum(a.coordination)},
+                         {"wall_contacts_per_particle", jnum(a.wall_contacts_per_particle)},
+                         {"mean_touching", jnum(a.coordination_touching)},
+                         {"rattlers", a.rattlers},
+                         {"histogram", list_json(a.coordination_hist)}};
+    Json sizes = Json::array();
+    for (const auto& [size, count] : a.cluster_size_hist) sizes.push_back({size, count});
+    j["clusters"] = {{"count", a.cluster_count},
+                     {"largest", a.largest_cluster},
+                     {"mean_size", jnum(a.mean_cluster_size)},
+                     {"weight_mean_size", jnum(a.weight_mean_cluster_size)},
+                     {"share_in_clusters", jnum(a.share_in_clusters)},
+                     {"wall_connected", a.wall_connected_clusters},
+                     {"size_distribution", sizes}};
+    j["impacts"] = {{"count", im.n},
+                    {"cylinder", im.n_cylinder},
+                    {"planes", im.n_planes},
+                    {"speed", stats_json(im.speed)},
+                    {"normal_speed", stats_json(im.normal_speed)},
+                    {"tangential_speed", stats_json(im.tangential_speed)},
+                    {"angle_deg", stats_json(im.angle)},
+                    {"t_over_tstar", stats_json(im.time_tstar)},
+                    {"speed_histogram", hist_json(im.speed_hist)},
+                    {"angle_histogram", hist_json(im.angle_hist)}};
+    Json regions = Json::array();
+    for (const auto& e : a.energy)
+      regions.push_back({{"region", e.name},
+                         {"particles", e.count},
+                         {"translational", jnum(e.translational)},
+                         {"rotational", jnum(e.rotational)}});
+    j["energy_regions"] = regions;
+    j["equilibrium"] = {{"reached", q.reached},
+                        {"reason", q.reason},
+                        {"t_eq_over_tstar", q.reached ? jnum(q.t_eq) : Json(nullptr)},
+                        {"mean", q.reached ? jnum(q.mean) : Json(nullptr)},
+                        {"std", q.reached ? jnum(q.std) : Json(nullptr)},
+                        {"k_max", jnum(q.k_max)},
+                        {"mean_over_max", q.reached && q.k_max > 0 ? jnum(q.mean / q.k_max) : Json(nullptr)},
+                        {"std_over_max", q.reached && q.k_max > 0 ? jnum(q.std / q.k_max) : Json(nullptr)},
+                        {"drift", jnum(q.drift)},
+                        {"cv", jnum(q.cv)},
+                        {"samples", q.samples},
+                        {"at_rest", q.at_rest},
+                        {"method",
+                         {{"window_tstar", jnum(r.eq_opts.window)},
+                          {"drift_tolerance", jnum(r.eq_opts.drift_tolerance)},
+                          {"cv_tolerance", jnum(r.eq_opts.cv_tolerance)},
+                          {"floor", jnum(r.eq_opts.floor)},
+                          {"min_samples", r.eq_opts.min_samples}}}};
+    Json metrics = Json::object();
+    for (const Metric& m : r.metrics) metrics[m.key] = jnum(m.value);
+    j["metrics"] = metrics;
+    put("analysis.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
   fs::remove_all(out, ec);
   fs::rename(stage, out, ec);
@@ -507,13 +507,13 @@ std::vector<Metric> read_metrics_csv(const std::string& path) {
   if (!in) throw InputError(fmt::format("{}: cannot open", path));
   std::string line;
   std::getline(in, line);
-  const std::vector<std::string> head = csv_split(line);
+  const std::vector<std::string> head = io::split_csv_line(line);
   if (head.size() < 6 || head[1] != "metric" || head[2] != "value")
     throw InputError(fmt::format("{}:1: not a metrics.csv of slagdem analyze", path));
   std::vector<Metric> out;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    const std::vector<std::string> c = csv_split(line);
+    const std::vector<std::string> c = io::split_csv_line(line);
     if (c.size() < 6) continue;
     Metric m;
     m.group = c[0];
