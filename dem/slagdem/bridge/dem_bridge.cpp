@@ -244,7 +244,7 @@ void DemRun::write_frame() {
 
 void DemRun::finish() {
   Impl& m = *impl_;
-  if (!m.run->has_folder()) return;
+  if (!m.run->has_folder() || m.run->finished()) return;
   m.guarded([&] {
     m.run->write_due_outputs(true);
     m.run->finish();

@@ -1,4 +1,4 @@
-#include "slagdem/parallel/gather.hpp"
+#include "slagdem/run/gather.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -15,7 +15,7 @@
 #include "slagdem/io/case_reader.hpp"
 #include "slagdem/io/output.hpp"
 #include "slagdem/io/particle_file.hpp"
-#include "slagdem/parallel/gather.hpp"
+#include "slagdem/run/gather.hpp"
 #include "slagdem/run/progress.hpp"
 #include "slagdem/run/signals.hpp"
 
@@ -188,6 +188,12 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
     std::vector<std::string> warnings;
     ck = io::find_checkpoint(dir, warnings, true);
     for (const auto& w : warnings) std::cerr << "slagdem: warning: " << w << "\n";
+    if (!ck && !warnings.empty())  // there were checkpoints, and every one is damaged
+      throw InputError(fmt::format(
+          "{}: no usable checkpoint: every checkpoint in {}/checkpoints is damaged (set aside as *.damaged, see the "
+          "warnings above), so the run cannot be continued. The folder and its outputs are kept; to run the case "
+          "again from the start, into a new folder: slagdem run {}/case.resolved.yaml --out NEW_FOLDER",
+          dir_s, dir_s, dir_s));
     if (!ck)
       throw InputError(fmt::format("{}: no usable checkpoint in {}/checkpoints (the run stopped before its first "
                                    "checkpoint); start it again with slagdem run CASE --out {} --force",

@@ -86,6 +86,7 @@ class Run {
   const Case& config() const { return c_; }
   const Derived& derived() const { return d_; }
   bool has_folder() const { return folder_.has_value(); }
+  bool finished() const { return finished_; }
   const std::filesystem::path& folder() const { return folder_->path(); }
   std::int64_t end_step() const { return end_step_; }
   // The checkpoint a resumed run started from.
