@@ -1,4 +1,5 @@
 // The `slagdem` command: run, check and restart DEM cases; analyse and compare run folders.
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <new>
@@ -71,6 +72,9 @@ int main(int argc, char** argv) {
                  "installed: tools/install-deps.sh)\n";
     return 2;
   }
+  // a file-size limit (ulimit -f) makes a write fail with EFBIG, reported like a full disk (exit 4,
+  // the folder resumable), instead of killing the process with SIGXFSZ
+  std::signal(SIGXFSZ, SIG_IGN);
   slagdem::parallel::init(argc, argv);
   const int status = slagdem_main(argc, argv);
   slagdem::parallel::finalize();

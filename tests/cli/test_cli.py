@@ -602,6 +602,27 @@ class CrashSafety(unittest.TestCase):
                 self.assertTrue(os.path.isfile(newest + ".damaged"), "the damaged checkpoint was not set aside")
                 assert_same_run(self, self.ref, run, f"{damage}: ")
 
+    def test_every_checkpoint_damaged(self):
+        """Both checkpoints damaged: refused (exit 2) with the true reason, without advising --force (which
+        would replace the run folder), the folder and its outputs kept."""
+        run = os.path.join(self.tmp, "all-damaged")
+        slagdem("run", case_path("nsp-nsw"), "--out", run, "--set", "time.steps=2500", *self.args, check=True)
+        ckpts = [self.ckpt(run, 2000), self.ckpt(run, 2500)]
+        for c in ckpts:
+            with open(c, "r+b") as f:
+                f.truncate(os.path.getsize(c) // 2)
+        before = {f: open(os.path.join(run, f), "rb").read() for f in ("energy.csv", "final_state.csv", "summary.json")}
+        r = slagdem("restart", run, "--steps", "500")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("every checkpoint in", r.stderr)
+        self.assertIn("is damaged", r.stderr)
+        self.assertNotIn("--force", r.stderr)
+        self.assertIn(f"slagdem run {run}/case.resolved.yaml --out", r.stderr)
+        for f, b in before.items():
+            self.assertEqual(open(os.path.join(run, f), "rb").read(), b, f"{f} changed")
+        for c in ckpts:
+            self.assertTrue(os.path.isfile(c + ".damaged"), c)
+
     def test_sigint_and_sigterm_stop_with_a_checkpoint(self):
         import signal
         import time
@@ -642,6 +663,26 @@ class CrashSafety(unittest.TestCase):
         self.assertFalse(os.path.lexists(trap), "the failed temporary file was left behind")
         slagdem("restart", run, "--steps", "1000", "--quiet", check=True)  # from the checkpoint at step 2000
         assert_same_run(self, self.ref, run, "after a full disk: ")
+
+    def test_file_size_limit_while_running(self):
+        """A file-size limit (ulimit -f) is reported like a full disk: exit 4, the file named, the folder
+        continued from its last checkpoint once the limit is lifted."""
+        import resource
+        run = os.path.join(self.tmp, "fsize")
+        slagdem("run", case_path("nsp-nsw"), "--out", run, "--set", "time.steps=2000", *self.args, check=True)
+        limit = os.path.getsize(self.ckpt(run, 2000)) - 1  # the next checkpoint (no smaller) cannot be written
+
+        def limited():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (limit, resource.RLIM_INFINITY))
+        r = subprocess.run([SLAGDEM, "restart", run, "--steps", "1000", "--quiet"], capture_output=True, text=True,
+                           preexec_fn=limited, timeout=600)
+        self.assertEqual(r.returncode, 4, r.stderr)
+        self.assertIn("File too large", r.stderr)
+        self.assertIn(f"continue with `slagdem restart {run}`", r.stderr)
+        self.assertNotRegex(r.stderr, r"Traceback|terminate called|Aborted|what\(\)")
+        self.assertFalse(os.path.exists(self.ckpt(run, 3000)))
+        slagdem("restart", run, "--steps", "1000", "--quiet", check=True)  # from the checkpoint at step 2000
+        assert_same_run(self, self.ref, run, "after a file-size limit: ")
 
 
 def write_wall_state(path, seed=7):
