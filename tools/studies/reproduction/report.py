@@ -700,8 +700,13 @@ def fill_metrics(st, analyzer, until_plateau=None):
             tend = absolute[p.name]["t_over_tstar_end"]
             reached = p.m.get("equilibrium.plateau_reached", NAN)
             t0 = p.m.get("equilibrium.plateau_t_over_tstar", NAN)
-            if finite(reached) and not (tend >= tmax * (1 - 1e-9) or
-                                        (reached == 1 and tend >= t0 + after * (1 - 1e-9))):
+            # (an end within 1.5 energy rows of the one asked for counts as reached, as in `slagdem sweep`:
+            # a run ends on the whole step nearest its end)
+            e, ts = p.energy(), fnum(p.summary.get("t_star")) if p.summary else NAN
+            row = (e["time"][-1] - e["time"][-2]) / ts if e and len(e["time"]) > 1 and finite(ts) else 0.0
+            slack = 1.5 * row
+            if finite(reached) and not (tend >= tmax - slack or
+                                        (reached == 1 and tend >= t0 + after - slack)):
                 p.finished = False
                 p.state = (f"continuing: at t/t* = {g(tend)}, "
                            + (f"plateau from {g(t0)}" if reached == 1 else "no plateau yet")
