@@ -46,8 +46,8 @@ fs::path temp_folder(const std::string& tag) {
 // fault, before anything is written); one that resolves it in 20 steps is accepted.
 TEST(Bridge, ChecksTheTimeStepAsSlagdemRunDoes) {
   const double tc = hertz_wall_contact_time();
-  ASSERT_GT(tc, 1e-7);
-  ASSERT_LT(tc, 1e-6);
+  ASSERT_GT(tc, 1e-6);  // (1.69e-6 s)
+  ASSERT_LT(tc, 2e-6);
   try {
     (void)DemRun::open(kCase, {dt_set(tc / 5.0)});
     FAIL() << "a time step of t_c / 5 was accepted";

@@ -116,6 +116,7 @@ std::unique_ptr<Run> Run::open(const Case& c, const std::string& out_dir, bool f
   parallel::collective(r->comm_, [&] {
     if (!out_dir.empty()) {
       if (r->comm_.root()) r->lock_ = io::FolderLock(out_dir, "run folder");  // an existing folder (--force)
+      r->locked_ = out_dir;
       RunFolder::check_new(out_dir, force);
     }
     p = initial_particles(r->c_);
@@ -132,9 +133,12 @@ std::unique_ptr<Run> Run::open(const Case& c, const std::string& out_dir, bool f
 void Run::create_folder(const std::string& dir, bool force) {
   if (folder_) throw std::logic_error("Run: the run folder exists already");
   parallel::collective(comm_, [&] {
+    // an existing folder (force) is locked before it is checked and replaced (open() may hold it already)
+    if (comm_.root() && locked_ != dir) lock_ = io::FolderLock(dir, "run folder");
     RunFolder::check_new(dir, force);
     RunFolder::create(c_, dir);
-    if (comm_.root()) lock_ = io::FolderLock(dir, "run folder");
+    if (comm_.root()) lock_ = io::FolderLock(dir, "run folder");  // the new folder
+    locked_ = dir;
   }, true);
   folder_.emplace(dir);
   at_root([&] { folder_->open_energy(true); });

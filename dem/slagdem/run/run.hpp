@@ -121,6 +121,7 @@ class Run {
   std::unique_ptr<System> s_;
   std::optional<RunFolder> folder_;
   io::FolderLock lock_;
+  std::string locked_;  // the folder lock_ holds (at the root)
   std::int64_t end_step_ = 0;
   std::filesystem::path loaded_;
   std::unique_ptr<System> gathered_;
