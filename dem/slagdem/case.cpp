@@ -40,7 +40,7 @@ Derived derive(const Case& c) {
   }
 
   // particles per m^3 of the domain; 0 while the count is not known (count = -1: the particle file decides)
-  const Domain& D = c.domain;
+  const DomainSpec& D = c.domain;
   const double volume = pi * D.cylinder_radius * D.cylinder_radius * (D.z_max - D.z_min);
   d.particles_per_m3 = c.particles.count > 0 && volume > 0.0 ? static_cast<double>(c.particles.count) / volume : 0.0;
 

@@ -12,7 +12,9 @@ namespace slagdem {
 
 enum class ZBoundary { periodic, walls };
 
-struct Domain {
+// The domain as the case file gives it (section `domain:`); the kernels see it as a Geometry
+// (neighbor.hpp), made from it by Geometry::of.
+struct DomainSpec {
   double cylinder_radius = 0.02;  // m, the wall is the inside of this cylinder (axis z)
   double z_min = 0.0;             // m
   double z_max = 0.001;           // m
@@ -95,7 +97,7 @@ struct Guards {
 
 struct Case {
   std::string name = "case";
-  Domain domain;
+  DomainSpec domain;
   std::vector<Material> materials;        // in file order; index = material id
   std::vector<Interaction> interactions;  // in file order
   Models models;

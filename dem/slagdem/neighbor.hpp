@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "slagdem/case.hpp"
 #include "slagdem/particles.hpp"
 
 namespace slagdem {
@@ -19,6 +20,10 @@ struct Geometry {
   double cylinder_radius = 0.02;  // m
   double z_min = 0.0, z_max = 0.001;
   bool periodic_z = true;
+  // The geometry of the case's domain.
+  static Geometry of(const DomainSpec& d) {
+    return {d.cylinder_radius, d.z_min, d.z_max, d.z_boundary == ZBoundary::periodic};
+  }
   double lz() const { return z_max - z_min; }
   // minimum-image z difference
   double wrap_dz(double dz) const {

@@ -243,11 +243,7 @@ class ForceEngineImpl final : public ForceEngine {
 
 }  // namespace
 
-System::System(const Case& c) : case_(c), table_(c) {
-  geom_.cylinder_radius = c.domain.cylinder_radius;
-  geom_.z_min = c.domain.z_min;
-  geom_.z_max = c.domain.z_max;
-  geom_.periodic_z = c.domain.z_boundary == ZBoundary::periodic;
+System::System(const Case& c) : case_(c), geom_(Geometry::of(c.domain)), table_(c) {
   dt = c.time.dt;
   wall_material_index = c.material_index(c.wall_material);
   engine_ = contact::with_model<std::unique_ptr<ForceEngine>>(c.models, [](auto model) -> std::unique_ptr<ForceEngine> {

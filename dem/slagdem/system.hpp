@@ -119,7 +119,7 @@ class System {
 
   std::int64_t step_count = 0;
   double time = 0.0;        // s
-  double dt = 0.0;          // s
+  double dt = 0.0;          // s, the case's time.dt (set by the constructor only; the case owns it)
   std::int64_t sorts = 0;   // particle re-sorts done
   std::int64_t pair_selections = 0;  // selections of the pairs the force loop visits (see select_near_pairs)
   // The force loop visits only the listed pairs that can touch (on by default); off, it visits

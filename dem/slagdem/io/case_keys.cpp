@@ -22,7 +22,7 @@ namespace {
 
 // ---------------------------------------------------------------- places
 
-// The field reached from the case by the member pointers M..., e.g. at<&Case::domain, &Domain::z_max>.
+// The field reached from the case by the member pointers M..., e.g. at<&Case::domain, &DomainSpec::z_max>.
 template <auto... M>
 using field_t = std::remove_cvref_t<decltype((std::declval<Case&>() .* ... .* M))>;
 
@@ -131,12 +131,12 @@ constexpr Key table[] = {
     text("name", Kind::text, at<&Case::name>, "the case's name, shown by run folders, reports and messages"),
 
     section("domain", "the wall cylinder (axis z) and the height of it that is simulated"),
-    number("domain.cylinder_radius", at<&Case::domain, &Domain::cylinder_radius>, "m", positive,
+    number("domain.cylinder_radius", at<&Case::domain, &DomainSpec::cylinder_radius>, "m", positive,
            "the radius R_c of the cylinder whose inside is the wall"),
-    number("domain.z_min", at<&Case::domain, &Domain::z_min>, "m", any_number, "the bottom of the domain"),
-    number("domain.z_max", at<&Case::domain, &Domain::z_max>, "m", any_number, "the top of the domain",
+    number("domain.z_min", at<&Case::domain, &DomainSpec::z_min>, "m", any_number, "the bottom of the domain"),
+    number("domain.z_max", at<&Case::domain, &DomainSpec::z_max>, "m", any_number, "the top of the domain",
            "> z_min; z_max - z_min >= 2 particles.radius"),
-    choice("domain.z_boundary", named<z_boundaries, &Case::domain, &Domain::z_boundary>, z_boundaries.names,
+    choice("domain.z_boundary", named<z_boundaries, &Case::domain, &DomainSpec::z_boundary>, z_boundaries.names,
            "the ends in z: periodic, or plane walls at z_min and z_max"),
 
     collection("materials", Kind::materials, material_entries,

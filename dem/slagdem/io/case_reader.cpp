@@ -492,7 +492,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   const Section &top = t.section(""), &ds = t.section("domain"), &ps = t.section("particles"),
                 &is = t.section("particles.insertion"), &bs = t.section("body_force"), &ts = t.section("time"),
                 &os = t.section("output");
-  const Domain& D = c.domain;
+  const DomainSpec& D = c.domain;
   Insertion& I = c.particles.insertion;
   const double R = c.particles.radius;
 

@@ -307,6 +307,9 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   const auto hist = r.get<std::int32_t>();
   const auto counts = r.get<ContactCounts>();
   const auto sched = r.get<OutputSchedule>();
+  if (dt != s.config().time.dt)  // (a v3 checkpoint has no case digest to tell)
+    throw InputError(fmt::format("{}: written with time.dt = {} s, the run's case has time.dt = {} s", file.string(), dt,
+                                 s.config().time.dt));
   if (hist != s.history_size())
     throw InputError(fmt::format("{}: written with another contact model (history size {}, this case {})",
                                          file.string(), hist, s.history_size()));
@@ -346,7 +349,6 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   s.set_particles(std::move(p));  // (which sizes and sets the derived fields)
   s.step_count = step;
   s.time = time;
-  s.dt = dt;
   s.sorts = sorts;
   s.rebuild_from_build_positions(h);
   s.neighbor_list().builds = builds;  // after the rebuild, which counts itself

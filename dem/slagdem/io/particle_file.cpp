@@ -28,11 +28,7 @@ constexpr int kNumColumns = 12;
 // deeper ones than a run accepts); `lines` are the rows' line numbers. The pairs that overlap at
 // all come from the neighbour search of the run itself (skin 0), minimum image in periodic z.
 void check_pair_overlaps(const std::string& path, const Case& c, const Particles& p, const std::vector<int>& lines) {
-  Geometry g;
-  g.cylinder_radius = c.domain.cylinder_radius;
-  g.z_min = c.domain.z_min;
-  g.z_max = c.domain.z_max;
-  g.periodic_z = c.domain.z_boundary == ZBoundary::periodic;
+  const Geometry g = Geometry::of(c.domain);
   NeighborList nl;
   nl.build(p, p.x, g, 0.0, 0, NeighborList::Saved{});
   for (std::size_t i = 0; i < p.size(); ++i)

@@ -52,7 +52,6 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
   image->set_particles(std::move(all));
   image->step_count = s.step_count;
   image->time = s.time;
-  image->dt = s.dt;
   image->sorts = s.sorts;
   image->kinetic_peak = s.kinetic_peak;
   if (with_history) {

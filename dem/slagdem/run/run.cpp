@@ -226,12 +226,12 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
     struct Scalars {
       io::OutputSchedule sch;
       std::int64_t step, sorts, builds;
-      double time, dt;
-    } v{sch_, 0, 0, 0, 0.0, 0.0};
+      double time;
+    } v{sch_, 0, 0, 0, 0.0};
     NeighborList::Saved saved;
     attach_domain();
     if (comm_.root()) {
-      v = {sch_, image->step_count, image->sorts, image->neighbor_list().builds, image->time, image->dt};
+      v = {sch_, image->step_count, image->sorts, image->neighbor_list().builds, image->time};
       saved = image->neighbor_list().save_history(image->particles());
       s_->set_particles(image->particles());
       s_->counts() = image->counts();  // the totals, kept by the root
@@ -244,7 +244,6 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
     sch_ = v.sch;
     s_->step_count = v.step;
     s_->time = v.time;
-    s_->dt = v.dt;
     s_->sorts = v.sorts;
     s_->distribute_from_build_positions(std::move(saved));
     s_->neighbor_list().builds = v.builds;  // after the build, which counts itself
