@@ -1,4 +1,4 @@
-// Run-folder outputs (the contract of README: Case files, Outputs): energy.csv, final_state.csv, the ParaView
+// Run-folder outputs (the contract: docs/outputs.md): energy.csv, final_state.csv, the ParaView
 // series particles.pvd + particles/*.vtp, summary.json. Files are written to a temporary name
 // and renamed into place, so a reader never sees half a file.
 #pragma once
