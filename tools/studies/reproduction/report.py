@@ -664,8 +664,11 @@ def fill_metrics(st, analyzer, until_plateau=None):
     k_star_at = st.spec["k_star_at"] if st.spec and st.spec["k_star_at"] else [36, 48, 60, 80, 100, 150]
     reference = st.spec["reference"] if st.spec else {"case": "nsp-nsw-slice"}
     absolute = {}
+    running = {}  # energy metrics of points still running (a reference that is one, see ref_usable)
     for p in st.points:
         if not p.finished:
+            if p.dir and p.energy() is not None:
+                running[p.name] = energy_metrics(p.energy(), k_star_at)
             continue
         if p.dir:
             em = energy_metrics(p.energy(), k_star_at)
@@ -721,10 +724,17 @@ def fill_metrics(st, analyzer, until_plateau=None):
         if p.dir:
             em = absolute[p.name]
             kref = ktref = NAN
-            if ref is not None and ref.finished:
-                if ref.name in absolute:
-                    kref = absolute[ref.name]["k_max"]
-                    ktref = absolute[ref.name].get("k_trans_max", NAN)
+            # the reference's K maximum (its first one, at the first impacts) is K_ref; a reference still
+            # running serves once it has gone on 100 t* past that maximum (continuing does not move it
+            # unless K rises above it again, which the report's K*_max > 1 would show)
+            rem = running.get(ref.name) if ref is not None else None
+            ref_usable = ref is not None and (ref.finished or (
+                rem is not None and rem["t_over_tstar_end"] >= rem["k_max_t_over_tstar"] + 100))
+            if ref_usable:
+                if ref.name in absolute or rem is not None:
+                    em_ref = absolute.get(ref.name) or rem
+                    kref = em_ref["k_max"]
+                    ktref = em_ref.get("k_trans_max", NAN)
                 elif ref.row is not None:
                     kref = fnum(ref.row.get("k_max"))
             p.m["k_ref"] = kref
