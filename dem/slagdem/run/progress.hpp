@@ -24,11 +24,12 @@ class Progress {
   // The last line, and a newline on a terminal.
   void finish(std::int64_t step, double time, double ke);
 
-  // The line itself (for tests): elapsed and left in seconds.
+
+ private:
+  // The line itself: elapsed and left in seconds.
   static std::string line(std::int64_t step, std::int64_t start, std::int64_t end, double time, double t_star,
                           double ke, double rate, double elapsed, double left);
 
- private:
   std::int64_t start_, end_;
   double particles_, t_star_;
   bool tty_;

@@ -42,7 +42,6 @@ class RunFolder {
   bool has_frame(const std::string& name) const { return !frames_.empty() && frames_.back().second == name; }
   void add_frame(double time, const std::string& name) { frames_.emplace_back(time, name); }
   void write_last_frame(const System& w);
-  const std::vector<std::pair<double, std::string>>& frames() const { return frames_; }
 
   void write_impacts(const System& w);
   void write_checkpoint(const System& w, const io::OutputSchedule& sch, const NeighborList::Saved* pairs);
