@@ -485,8 +485,8 @@ TEST(analysis_impacts, ARealImpactIsRecordedAtItsSpeedAndAngle) {
     p.material[0] = 0;
     sys.set_particles(std::move(p));
     sys.setup();
-    for (int k = 0; k < 2000 && sys.impacts.empty(); ++k) sys.step();
-    ASSERT_EQ(sys.impacts.size(), 1u);
+    for (int k = 0; k < 2000 && sys.impacts().empty(); ++k) sys.step();
+    ASSERT_EQ(sys.impacts().size(), 1u);
     const fs::path dir = temp_dir("real-impact");
     io::write_file_atomic(dir / "wall_impacts.csv", io::wall_impacts_csv(sys));
     const std::vector<Impact> m = read_impacts((dir / "wall_impacts.csv").string());

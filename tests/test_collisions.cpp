@@ -61,14 +61,14 @@ Impact run_impact(System& s, bool wall, std::int64_t max_steps) {
     }
     if (started && !in_contact) {
       // contact ended between t_prev (overlap d_prev > 0) and now (d <= 0)
-      out.duration = t_prev + s.dt * d_prev / (d_prev - d) - (wall ? kWallGap / out.vn_before : 0.0);
+      out.duration = t_prev + s.dt() * d_prev / (d_prev - d) - (wall ? kWallGap / out.vn_before : 0.0);
       out.vn_after = -normal_velocity(s, wall);
       out.steps = k;
       out.ended = true;
       return out;
     }
     d_prev = d;
-    t_prev = s.time;
+    t_prev = s.time();
   }
   return out;
 }

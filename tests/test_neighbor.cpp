@@ -49,9 +49,9 @@ void check_static(const Case& c, const std::vector<Body>& bodies, const char* wh
       if (c.domain.z_max - p.x[i].z() < p.radius[i] + skin) zhi.insert(i);
     }
   }
-  EXPECT_TRUE(std::set<std::uint32_t>(s.near_cylinder.begin(), s.near_cylinder.end()) == cyl) << what;
-  EXPECT_TRUE(std::set<std::uint32_t>(s.near_zmin.begin(), s.near_zmin.end()) == zlo) << what;
-  EXPECT_TRUE(std::set<std::uint32_t>(s.near_zmax.begin(), s.near_zmax.end()) == zhi) << what;
+  EXPECT_TRUE(std::set<std::uint32_t>(s.wall_candidates(kCylinder).begin(), s.wall_candidates(kCylinder).end()) == cyl) << what;
+  EXPECT_TRUE(std::set<std::uint32_t>(s.wall_candidates(kZMin).begin(), s.wall_candidates(kZMin).end()) == zlo) << what;
+  EXPECT_TRUE(std::set<std::uint32_t>(s.wall_candidates(kZMax).begin(), s.wall_candidates(kZMax).end()) == zhi) << what;
   std::printf("  %-46s n = %5zu: %6zu listed pairs (%zu in contact), %zu wall candidates, grid %dx%dx%d\n", what,
               p.size(), got.size(), contacts.size(), cyl.size(), nl.grid.nx, nl.grid.ny, nl.grid.nz);
   // a non-trivial configuration
@@ -190,10 +190,10 @@ TEST(NeighborList, StaysCompleteThroughRebuildsAndSorting) {
   EXPECT_EQ(*ids.begin(), 1);
   EXPECT_EQ(*ids.rbegin(), 800);
   std::printf("  %lld builds (%d checked), %lld re-sorts, %d contact checks, %lld pair impacts\n",
-              static_cast<long long>(s.neighbor_list().builds), build_checks, static_cast<long long>(s.sorts),
+              static_cast<long long>(s.neighbor_list().builds), build_checks, static_cast<long long>(s.sorts()),
               contact_checks, static_cast<long long>(s.counts().pair_impacts));
   EXPECT_GE(build_checks, 10);
-  EXPECT_GE(s.sorts, 5);
+  EXPECT_GE(s.sorts(), 5);
 }
 
 // Contact history through a forced rebuild. Two spheres on the +x axis are pressed outwards by a
@@ -232,13 +232,13 @@ TEST(NeighborList, ContactHistorySurvivesRebuild) {
   }
   ASSERT_EQ(sa.counts().pair_contacts, 1);
   const double ft_before = pair_ft(sa);
-  const std::int64_t sorts0 = sb.sorts;
+  const std::int64_t sorts0 = sb.sorts();
   for (int k = 0; k < 3; ++k) {
     sb.rebuild();
     sc.rebuild();
   }
-  EXPECT_GT(sb.sorts, sorts0);  // the forced rebuilds did re-sort
-  sc.neighbor_list().forget_history();
+  EXPECT_GT(sb.sorts(), sorts0);  // the forced rebuilds did re-sort
+  sc.forget_pair_history();
   double worst_ab = 0.0, max_ac = 0.0, max_ft = 0.0, jump_c = 0.0, ft_first = 0.0;
   for (int k = 0; k < after; ++k) {
     sa.step();

@@ -247,12 +247,12 @@ TEST(SwirlBodyForce, SingleParticleFollowsEquations10And11) {
   double t_prev = 0.0;
   while (std::hypot(s.particles().x[0].x(), s.particles().x[0].y()) < rc) {
     v_prev = s.particles().v[0];
-    t_prev = s.time;
+    t_prev = s.time();
     s.step();
     ++k;
     ASSERT_LT(k, 5000000);
   }
-  const double t = s.time;
+  const double t = s.time();
   const Vec3 x = s.particles().x[0];
 
   const std::complex<double> lam = w * std::sqrt(std::complex<double>(1.0, a));
@@ -337,11 +337,11 @@ TEST_P(PairPruning, SameForcesAsEveryListedPair) {
   }
   std::printf("  %lld list builds, %lld selections; %lld pair- and %lld wall-contact steps; "
               "fewest pairs visited %zu of %zu listed\n",
-              static_cast<long long>(pruned.neighbor_list().builds), static_cast<long long>(pruned.pair_selections),
+              static_cast<long long>(pruned.neighbor_list().builds), static_cast<long long>(pruned.pair_selections()),
               static_cast<long long>(pair_steps), static_cast<long long>(wall_steps), least_visited,
               pruned.neighbor_list().pair_count());
   EXPECT_GE(pruned.neighbor_list().builds, 3);
-  EXPECT_GT(pruned.pair_selections, pruned.neighbor_list().builds);
+  EXPECT_GT(pruned.pair_selections(), pruned.neighbor_list().builds);
   EXPECT_GT(pair_steps, 100 * 150);
   EXPECT_GT(wall_steps, 0);
   EXPECT_LT(least_visited, pruned.neighbor_list().pair_count() / 2);

@@ -20,6 +20,13 @@ namespace {
 inline double nan_max(double m, double d) { return d > m || d != d ? d : m; }
 }  // namespace
 
+// What the force loops update in a system besides the particles.
+class ForceEngineAccess {
+ public:
+  static ContactCounts& counts(System& s) { return s.rec_.counts; }
+  static NeighborList& neighbor_list(System& s) { return s.nl_; }
+};
+
 namespace {
 
 using contact::Contact;
@@ -41,10 +48,10 @@ using contact::ContactResult;
       "excessive overlap at step {} (t = {:.9g} s): particle {} at ({:.6g}, {:.6g}, {:.6g}) m overlaps {} "
       "by {:.4g} m = {:.3g} R (limit {} R). The contact is too stiff for the time step or the particles "
       "hit too fast: reduce time.dt (now {:.3g} s) or check the case's forces.{}",
-      s.step_count, s.time, p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(),
+      s.step_count(), s.time(), p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(),
       other_id < 0 ? std::string(other_id == -1 ? "the cylinder wall" : "a plane wall")
                    : fmt::format("particle {}", other_id),
-      delta, delta / r, c.guards.max_overlap_fraction, s.dt, hint));
+      delta, delta / r, c.guards.max_overlap_fraction, s.dt(), hint));
 }
 
 template <class M>
@@ -55,7 +62,7 @@ class ForceEngineImpl final : public ForceEngine {
 
   void contacts(System& s, const std::vector<std::uint32_t>* pairs) override {
     Particles& p = s.particles();
-    ContactCounts& cc = s.counts();
+    ContactCounts& cc = ForceEngineAccess::counts(s);
     cc.pair_contacts = cc.wall_contacts = 0;
     if (pairs == nullptr) {
       const auto n_pairs = static_cast<std::uint32_t>(s.neighbor_list().pair_count());
@@ -70,7 +77,7 @@ class ForceEngineImpl final : public ForceEngine {
   void contacts_in_two_parts(System& s, const std::vector<std::uint32_t>& first,
                              const std::vector<std::uint32_t>& second, const std::function<void()>& between) override {
     Particles& p = s.particles();
-    ContactCounts& cc = s.counts();
+    ContactCounts& cc = ForceEngineAccess::counts(s);
     cc.pair_contacts = cc.wall_contacts = 0;
     const std::uint32_t* k1 = first.data();
     pair_loop(s, p, cc, static_cast<std::uint32_t>(first.size()), [k1](std::uint32_t m) { return k1[m]; });
@@ -96,8 +103,8 @@ class ForceEngineImpl final : public ForceEngine {
   void pair_loop(System& s, Particles& p, ContactCounts& cc, std::uint32_t count, Pair pair) {
     const Geometry& g = s.geometry();
     const contact::PairTable& table = s.pairs();
-    NeighborList& nl = s.neighbor_list();
-    const double dt = s.dt;
+    NeighborList& nl = ForceEngineAccess::neighbor_list(s);
+    const double dt = s.dt();
     const double overlap_limit = s.config().guards.max_overlap_fraction;
     const std::size_t n_owned = s.owned_count();
     const std::uint32_t* heads = nl.heads.data();
@@ -211,12 +218,8 @@ class ForceEngineImpl final : public ForceEngine {
       hist[kWallFlag] = 1.0;
     }
     ++cc.wall_contacts;
-    if (!p.touched_wall[i]) {
-      p.touched_wall[i] = 1;
-      const double vn = -p.v[i].dot(n);
-      s.impacts.push_back({p.id[i], s.step_count, s.time, {p.x[i].x(), p.x[i].y(), p.x[i].z()}, vn, (p.v[i] + vn * n).norm(), wall});
-    }
-    const ContactResult r = M::evaluate(pc, c, hist, s.dt);
+    if (!p.touched_wall[i]) s.note_first_wall_contact(i, wall, n);
+    const ContactResult r = M::evaluate(pc, c, hist, s.dt());
     p.f[i] += r.f_i;
     p.torque[i] += r.torque_i;
     loaded[i] = 1;
@@ -224,19 +227,19 @@ class ForceEngineImpl final : public ForceEngine {
 
   void wall_loop(System& s, Particles& p, ContactCounts& cc) {
     const Geometry& g = s.geometry();
-    const int wm = s.wall_material_index;
+    const int wm = s.wall_material_index();
     const contact::PairTable& table = s.pairs();
     std::uint8_t* const loaded = s.loaded_forces(p.size());
-    for (const std::uint32_t i : s.near_cylinder) {
+    for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
       const Vec3& x = p.x[i];
       const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
       const double dist = g.cylinder_radius - rho;
       Vec3 n = rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0);
       wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc, loaded);
     }
-    for (const std::uint32_t i : s.near_zmin)
+    for (const std::uint32_t i : s.wall_candidates(kZMin))
       wall_contact(s, p, i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min, table(p.material[i], wm), cc, loaded);
-    for (const std::uint32_t i : s.near_zmax)
+    for (const std::uint32_t i : s.wall_candidates(kZMax))
       wall_contact(s, p, i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z(), table(p.material[i], wm), cc, loaded);
   }
 };
@@ -244,8 +247,8 @@ class ForceEngineImpl final : public ForceEngine {
 }  // namespace
 
 System::System(const Case& c) : case_(c), geom_(Geometry::of(c.domain)), table_(c) {
-  dt = c.time.dt;
-  wall_material_index = c.material_index(c.wall_material);
+  dt_ = c.time.dt;
+  wall_material_index_ = c.material_index(c.wall_material);
   engine_ = contact::with_model<std::unique_ptr<ForceEngine>>(c.models, [](auto model) -> std::unique_ptr<ForceEngine> {
     return std::make_unique<ForceEngineImpl<decltype(model)>>();
   });
@@ -325,7 +328,7 @@ void System::sort_by_cell_if_due(bool allow_sort) {
     nl_.grid.build(p_.x, geom_, 2.0 * rmax + case_.neighbor.skin);
     p_.permute(nl_.grid.by_cell());
   }
-  ++sorts;
+  ++rec_.sorts;
 }
 
 void System::rebuild(bool allow_sort) {
@@ -351,7 +354,7 @@ void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
   const double skin = case_.neighbor.skin;
   // from x_build (equal to x except on restart, where x may have moved since)
   nl_.build(p_, p_.x_build, geom_, skin, engine_->history_size(), history, n_owned_);
-  find_wall_candidates(p_, n_owned_, p_.x_build, geom_, skin, near_cylinder, near_zmin, near_zmax);
+  find_wall_candidates(p_, n_owned_, p_.x_build, geom_, skin, near_wall_[kCylinder], near_wall_[kZMin], near_wall_[kZMax]);
   if (domain_ != nullptr) {
     // rows whose pairs need no ghost (computed while the ghosts' positions are on their way),
     // then the rest: owned particles with a ghost partner, and the ghosts that head a pair
@@ -407,7 +410,7 @@ void System::select_near_pairs() {
     for (std::size_t m = 0; m < boundary_spans_.size(); m += 2) select(near_pairs_[1], boundary_spans_[m], boundary_spans_[m + 1]);
   }
   near_reach_ = reach;
-  ++pair_selections;
+  ++pair_selections_;
   if (domain_ != nullptr) {
     // The ghosts' per-step update then carries only the ghosts of these pairs (the others cannot
     // touch an owned particle meanwhile). The update of this step was started with the previous
@@ -423,7 +426,7 @@ void System::select_near_pairs() {
     const auto t0 = std::chrono::steady_clock::now();
     domain_->select_ghosts(needed, n_owned_);
     domain_->update_ghosts(p_, n_owned_);
-    communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 }
 
@@ -444,11 +447,11 @@ void System::rebuild_decomposed(bool allow_sort) {
   for (std::size_t i = 0; i < n_owned_; ++i) p_.x_build[i] = p_.x[i];
   const auto t0 = std::chrono::steady_clock::now();
   n_owned_ = domain_->migrate(p_, n_owned_, saved, engine_->history_size());
-  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sort_by_cell_if_due(allow_sort);  // (the owned particles only: the ghosts were dropped)
   const auto t1 = std::chrono::steady_clock::now();
   domain_->exchange_ghosts(p_, n_owned_, case_.neighbor.skin);
-  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   rebuild_from_build_positions(saved);
 }
 
@@ -483,7 +486,7 @@ void System::synchronize(PassState& ps, bool ghosts) {
     out.e.rotational += all[r + 2];
   }
   ps = out;
-  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void System::finish_ghosts() {
@@ -491,7 +494,7 @@ void System::finish_ghosts() {
   const auto t0 = std::chrono::steady_clock::now();
   domain_->finish_ghost_update(p_, n_owned_);
   ghosts_pending_ = false;
-  communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  communication_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The passes over the particles. One step of velocity Verlet is: half kick and drift (A), the
@@ -501,6 +504,7 @@ void System::finish_ghosts() {
 // operations, in the same order, of the separate passes, so the results are bitwise the same.
 template <bool kBodyAndSecondHalf, bool kFirstHalf>
 void System::pass(PassState& ps) {
+  const double dt = dt_;
   const double h = 0.5 * dt;
   const bool swirl = case_.body_force.type == BodyForceType::swirl;
   const std::size_t n = n_owned_;
@@ -558,10 +562,30 @@ void System::end_of_step(const Energies& e) {
   step_energies_ = e;
   stepped_ = true;
   const double ke = e.total();
-  if (ke > kinetic_peak.energy) {
-    kinetic_peak.energy = ke;
-    kinetic_peak.time = time;
-  }
+  note_kinetic_energy(ke);
+}
+
+void System::note_kinetic_energy(double ke) {
+  if (ke > rec_.kinetic_peak.energy) rec_.kinetic_peak = {ke, rec_.time};
+}
+
+void System::note_first_wall_contact(std::size_t i, int wall, const Vec3& n) {
+  Particles& p = p_;
+  p.touched_wall[i] = 1;
+  const double vn = -p.v[i].dot(n);
+  rec_.impacts.push_back({p.id[i], rec_.step, rec_.time, {p.x[i].x(), p.x[i].y(), p.x[i].z()}, vn,
+                          (p.v[i] + vn * n).norm(), wall});
+}
+
+RunRecord System::record() const {
+  RunRecord r = rec_;
+  r.builds = nl_.builds;
+  return r;
+}
+
+void System::restore(RunRecord r) {
+  nl_.builds = r.builds;
+  rec_ = std::move(r);
 }
 
 void System::check_displacement(double maxd2) {
@@ -579,8 +603,8 @@ void System::advance(std::int64_t steps) {
   const double half_skin = 0.5 * case_.neighbor.skin;
   for (std::int64_t k = 0; k < steps; ++k) {
     if (max_disp2_ > half_skin * half_skin) rebuild(true);
-    ++step_count;
-    time = static_cast<double>(step_count) * dt;
+    ++rec_.step;
+    rec_.time = static_cast<double>(rec_.step) * dt_;
     if (near_reach_ < 0.0 || !(max_disp2_ <= near_reach_ * near_reach_)) select_near_pairs();
     if (domain_ == nullptr) engine_->contacts(*this, &near_pairs_[0]);
     else engine_->contacts_in_two_parts(*this, near_pairs_[0], near_pairs_[1], [this] { finish_ghosts(); });
@@ -600,13 +624,13 @@ void System::advance(std::int64_t steps) {
 
 // a particle that escaped the cylinder is a fault, not a silent loss
 void System::check_escape() const {
-  for (const std::uint32_t i : near_cylinder) {
+  for (const std::uint32_t i : near_wall_[kCylinder]) {
     const Vec3& x = p_.x[i];
     if (x.x() * x.x() + x.y() * x.y() > geom_.cylinder_radius * geom_.cylinder_radius)
       throw SimulationError(fmt::format(
           "particle {} left the cylinder at step {} (t = {:.9g} s): at radius {:.6g} m > {:.6g} m. "
           "It went through the wall within one step: reduce time.dt (now {:.3g} s)",
-          p_.id[i], step_count, time, std::hypot(x.x(), x.y()), geom_.cylinder_radius, dt));
+          p_.id[i], rec_.step, rec_.time, std::hypot(x.x(), x.y()), geom_.cylinder_radius, dt_));
   }
 }
 
@@ -616,10 +640,10 @@ void System::report_nan() const {
       throw SimulationError(fmt::format(
           "particle {} has a non-finite position, velocity or spin at step {} (t = {:.9g} s); "
           "last finite forces were too large: reduce time.dt (now {:.3g} s)",
-          p_.id[i], step_count, time, dt));
+          p_.id[i], rec_.step, rec_.time, dt_));
     }
   }
-  throw SimulationError(fmt::format("non-finite displacement at step {}", step_count));
+  throw SimulationError(fmt::format("non-finite displacement at step {}", rec_.step));
 }
 
 Energies System::energies() const {
@@ -646,8 +670,9 @@ Vec3 System::momentum() const {
 }
 
 ContactCounts System::total_counts() const {
-  if (domain_ == nullptr) return counts_;
-  std::vector<std::int64_t> v = {counts_.pair_contacts, counts_.wall_contacts, counts_.pair_impacts, counts_.wall_impacts};
+  const ContactCounts& c = rec_.counts;
+  if (domain_ == nullptr) return c;
+  std::vector<std::int64_t> v = {c.pair_contacts, c.wall_contacts, c.pair_impacts, c.wall_impacts};
   domain_->comm().sum(v);
   return {v[0], v[1], v[2], v[3]};
 }

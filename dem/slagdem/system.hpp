@@ -48,6 +48,25 @@ struct WallImpact {
   int wall = 0;                 // WallIndex
 };
 
+// The largest kinetic energy at the end of any step so far, and when.
+struct KineticPeak {
+  double energy = 0.0;  // J
+  double time = 0.0;    // s
+};
+
+// Where a run stands besides its particles and their contact histories: the step and the time,
+// the counters, and what the system has recorded on the way. A checkpoint stores it; a restart, a
+// resumed decomposed run and a gathered image continue from it (System::restore).
+struct RunRecord {
+  std::int64_t step = 0;
+  double time = 0.0;              // s
+  std::int64_t sorts = 0;         // particle re-sorts done
+  std::int64_t builds = 0;        // neighbour-list builds done
+  ContactCounts counts;           // (with a decomposition: this process's; a gathered image: the totals)
+  KineticPeak kinetic_peak;
+  std::vector<WallImpact> impacts;  // first wall contacts, in the order they happened
+};
+
 class System;
 
 // The force computation for one model combination (see contact/model.hpp). Built once per run.
@@ -112,16 +131,36 @@ class System {
   const Geometry& geometry() const { return geom_; }
   const contact::PairTable& pairs() const { return table_; }
   const NeighborList& neighbor_list() const { return nl_; }
-  NeighborList& neighbor_list() { return nl_; }
-  const ContactCounts& counts() const { return counts_; }
-  ContactCounts& counts() { return counts_; }
+  const ContactCounts& counts() const { return rec_.counts; }
+  // Drops every pair's contact history: the touching pairs start afresh at the next force loop, as
+  // in a code that loses the history at a rebuild (a check that the history matters).
+  void forget_pair_history() { nl_.forget_history(); }
   int history_size() const;
 
-  std::int64_t step_count = 0;
-  double time = 0.0;        // s
-  double dt = 0.0;          // s, the case's time.dt (set by the constructor only; the case owns it)
-  std::int64_t sorts = 0;   // particle re-sorts done
-  std::int64_t pair_selections = 0;  // selections of the pairs the force loop visits (see select_near_pairs)
+  std::int64_t step_count() const { return rec_.step; }
+  double time() const { return rec_.time; }  // s
+  double dt() const { return dt_; }          // s, the case's time.dt (the case owns it)
+  std::int64_t sorts() const { return rec_.sorts; }           // particle re-sorts done
+  std::int64_t pair_selections() const { return pair_selections_; }  // see select_near_pairs
+  // with a decomposition: time spent exchanging and waiting [s]
+  double communication_seconds() const { return communication_seconds_; }
+  int wall_material_index() const { return wall_material_index_; }
+  // first wall contacts of this process's particles, in the order they happened
+  const std::vector<WallImpact>& impacts() const { return rec_.impacts; }
+  const KineticPeak& kinetic_peak() const { return rec_.kinetic_peak; }
+  // wall candidates: particles within reach of the wall since the last build
+  const std::vector<std::uint32_t>& wall_candidates(WallIndex w) const { return near_wall_[w]; }
+
+  // The run's record as it stands (a copy: for checkpoints and gathered images).
+  RunRecord record() const;
+  // Continues from a record: after the particles and the neighbour list are restored (the list's
+  // build is then counted in `r.builds` already).
+  void restore(RunRecord r);
+  // The peak kinetic energy of a continued run (the run's output schedule keeps it).
+  void restore_kinetic_peak(const KineticPeak& k) { rec_.kinetic_peak = k; }
+  // Takes a kinetic energy of the current state into the peak (the initial state's: the steps
+  // take their own).
+  void note_kinetic_energy(double ke);
   // The force loop visits only the listed pairs that can touch (on by default); off, it visits
   // every listed pair. Same forces either way: the switch is there to check that.
   void set_pair_pruning(bool on) { prune_ = on, near_reach_ = -1.0; }
@@ -132,8 +171,9 @@ class System {
     return loaded_.data();
   }
   std::size_t visited_pair_count() const { return near_pairs_[0].size() + near_pairs_[1].size(); }
-  double communication_seconds = 0.0;  // with a decomposition: time spent exchanging and waiting [s]
-  int wall_material_index = 0;
+  // Called by the wall loop when particle i touches a wall for the first time, with n the wall's
+  // normal into the particle: the system records the impact (WallImpact).
+  void note_first_wall_contact(std::size_t i, int wall, const Vec3& n);
 
   // Recomputes forces and torques for the current state (used by setup and tests).
   void compute_forces();
@@ -157,19 +197,8 @@ class System {
     return Vec3(k * (x.x() - b.tangential_ratio * x.y()), k * (x.y() + b.tangential_ratio * x.x()), 0.0);
   }
 
-  std::vector<WallImpact> impacts;  // first wall contacts, in the order they happened
-
-  // The largest kinetic energy at the end of any step so far, and when (set it to continue a run).
-  struct KineticPeak {
-    double energy = 0.0;  // J
-    double time = 0.0;    // s
-  } kinetic_peak;
-
-  // wall candidates: particles within reach of the cylinder (or plane) wall since the last build
-  std::vector<std::uint32_t> near_cylinder, near_zmin, near_zmax;
-
  private:
-  friend class ForceEngineAccess;
+  friend class ForceEngineAccess;  // (system.cpp: what the force loops update)
   struct PassState {
     double maxd2 = 0.0;  // largest squared displacement since the last build (first half)
     Energies e;          // kinetic energies after the second half
@@ -191,7 +220,6 @@ class System {
   contact::PairTable table_;
   Particles p_;
   NeighborList nl_;
-  ContactCounts counts_;
   std::unique_ptr<ForceEngine> engine_;
   parallel::Domain* domain_ = nullptr;
   std::size_t n_owned_ = 0;
@@ -204,6 +232,12 @@ class System {
   bool prune_ = true;
   std::vector<std::uint8_t> loaded_;
   void select_near_pairs();
+  RunRecord rec_;
+  double dt_ = 0.0;
+  std::int64_t pair_selections_ = 0;
+  double communication_seconds_ = 0.0;
+  int wall_material_index_ = 0;
+  std::vector<std::uint32_t> near_wall_[3];  // by WallIndex
   double max_disp2_ = 0.0;
   bool need_rebuild_ = true;
   bool stepped_ = false;

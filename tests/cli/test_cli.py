@@ -291,6 +291,30 @@ class Restart(unittest.TestCase):
             shutil.rmtree(tmp)
 
 
+    def test_finished_run_with_nothing_to_do(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-restart-")
+        try:
+            d = os.path.join(tmp, "r")
+            slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20",
+                    "--set", "particles.count=50", check=True)
+            files = ("energy.csv", "summary.json", "final_state.csv", "wall_impacts.csv")
+            before = {f: open(os.path.join(d, f), "rb").read() for f in files}
+            r = slagdem("restart", d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("is finished at step 20", r.stderr)
+            self.assertIn("nothing to do", r.stderr)
+            self.assertIn(f"slagdem restart {d} --steps N", r.stderr)
+            self.assertIn("--end-tstar T", r.stderr)
+            for f, text in before.items():
+                self.assertEqual(open(os.path.join(d, f), "rb").read(), text, f)
+            # told how, it continues
+            slagdem("restart", d, "--steps", "10", "--quiet", check=True)
+            with open(os.path.join(d, "summary.json")) as f:
+                self.assertEqual(json.load(f)["steps"], 30)
+        finally:
+            shutil.rmtree(tmp)
+
+
 class PhysicalFaults(unittest.TestCase):
     """A run that goes physically wrong stops with exit 3 and a message naming the particle, where it is,
     the step and time, and what to change; never NaN in the outputs."""

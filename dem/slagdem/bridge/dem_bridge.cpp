@@ -42,7 +42,7 @@ struct DemRun::Impl {
   void init_slots() {
     builds_seen = s().neighbor_list().builds;
     reslot();
-    sorts_seen = s().sorts;
+    sorts_seen = s().sorts();
     sync();
   }
 
@@ -74,11 +74,11 @@ struct DemRun::Impl {
     const Particles& p = s().particles();
     if (decomposed() && s().neighbor_list().builds != builds_seen) {
       builds_seen = s().neighbor_list().builds;
-      sorts_seen = s().sorts;
+      sorts_seen = s().sorts();
       reslot();
     }
-    if (s().sorts != sorts_seen) {
-      sorts_seen = s().sorts;
+    if (s().sorts() != sorts_seen) {
+      sorts_seen = s().sorts();
       for (std::size_t i = 0; i < owned(); ++i) slot_of[i] = slot_by_id.at(p.id[i]);
     }
     for (std::size_t i = 0; i < owned(); ++i) {
@@ -221,15 +221,15 @@ std::array<double, 3> DemRun::external_impulse() const {
 }
 void DemRun::reset_external_impulse() { impl_->impulse = Vec3::Zero(); }
 
-std::int64_t DemRun::step_count() const { return impl_->run->system().step_count; }
-double DemRun::time() const { return impl_->run->system().time; }
+std::int64_t DemRun::step_count() const { return impl_->run->system().step_count(); }
+double DemRun::time() const { return impl_->run->system().time(); }
 double DemRun::kinetic_energy() const { return impl_->run->system().energies().total(); }
 std::array<double, 3> DemRun::momentum() const {
   const Vec3 q = impl_->run->system().momentum();
   return {q.x(), q.y(), q.z()};
 }
 std::int64_t DemRun::wall_impacts() const {
-  return parallel::Comm::world().sum(static_cast<std::int64_t>(impl_->run->system().impacts.size()));
+  return parallel::Comm::world().sum(static_cast<std::int64_t>(impl_->run->system().impacts().size()));
 }
 
 void DemRun::checkpoint() {

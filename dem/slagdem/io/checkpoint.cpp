@@ -190,18 +190,16 @@ void FileSink::write(const char* data, std::size_t n) {
   written += n;
 }
 
-// The run's identity: FNV-1a of its resolved case (every key, as case.resolved.yaml holds it).
-std::uint64_t case_digest(const Case& c) { return fnv1a(write_case_yaml(c)); }
 
 // The payload: everything after the header, in a fixed order.
 template <class Sink>
 void put_payload(Writer<Sink>& w, const System& s, const OutputSchedule& sched, const NeighborList::Saved& h) {
   const Particles& p = s.particles();
   w.put(case_digest(s.config()));
-  w.put(s.step_count);
-  w.put(s.time);
-  w.put(s.dt);
-  w.put(s.sorts);
+  w.put(s.step_count());
+  w.put(s.time());
+  w.put(s.dt());
+  w.put(s.sorts());
   w.put(static_cast<std::int64_t>(s.neighbor_list().builds));
   w.put(static_cast<std::int32_t>(s.history_size()));
   w.put(s.counts());
@@ -212,7 +210,7 @@ void put_payload(Writer<Sink>& w, const System& s, const OutputSchedule& sched, 
     static_assert(use.checkpointed || use.derived, "a per-particle field neither checkpointed nor derived");
     if constexpr (use.checkpointed) w.put_vec(a);
   });
-  w.put_vec(s.impacts);
+  w.put_vec(s.impacts());
   // wall histories of the particles touching a wall: keys (storage index * n_walls + wall), then
   // kWallHistorySize doubles per key
   w.put(static_cast<std::int32_t>(p.n_walls));
@@ -248,7 +246,7 @@ fs::path write_checkpoint(const fs::path& dir, const System& s, const OutputSche
   std::error_code ec;
   fs::create_directories(cdir, ec);
   if (ec) throw OutputError(fmt::format("cannot create {}: {}", cdir.string(), ec.message()));
-  const fs::path target = cdir / fmt::format("step-{:012d}.ckpt", s.step_count);
+  const fs::path target = cdir / fmt::format("step-{:012d}.ckpt", s.step_count());
   AtomicFile file(target);
   FileSink fsink{file};
   if (test_abort_in_this_checkpoint()) fsink.abort_after = (kHeaderSize + hs.bytes + sizeof(std::uint64_t)) / 2;
@@ -347,14 +345,18 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
   r.get_vec(h.keys);
   r.get_vec(h.values, h.keys.size() * static_cast<std::size_t>(hist));
   s.set_particles(std::move(p));  // (which sizes and sets the derived fields)
-  s.step_count = step;
-  s.time = time;
-  s.sorts = sorts;
   s.rebuild_from_build_positions(h);
-  s.neighbor_list().builds = builds;  // after the rebuild, which counts itself
-  s.counts() = counts;
-  s.impacts = std::move(impacts);
+  RunRecord rec;  // (after the rebuild, which counts itself; the peak kinetic energy is in the schedule)
+  rec.step = step;
+  rec.time = time;
+  rec.sorts = sorts;
+  rec.builds = builds;
+  rec.counts = counts;
+  rec.impacts = std::move(impacts);
+  s.restore(std::move(rec));
   return sched;
 }
+
+std::uint64_t case_digest(const Case& c) { return fnv1a(write_case_yaml(c)); }
 
 }  // namespace slagdem::io

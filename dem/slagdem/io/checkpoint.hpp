@@ -26,6 +26,9 @@ struct OutputSchedule {
   double max_kinetic_energy_time = 0.0;
 };
 
+// The run's identity: FNV-1a 64 of its resolved case (every key, as case.resolved.yaml holds it).
+std::uint64_t case_digest(const Case& c);
+
 // Writes DIR/checkpoints/step-<step>.ckpt and removes older ones except the previous one.
 std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const System& s,
                                        const OutputSchedule& sched);

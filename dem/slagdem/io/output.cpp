@@ -115,7 +115,7 @@ std::string wall_impacts_csv(const System& s) {
   static constexpr const char* walls[] = {"cylinder", "z_min", "z_max"};
   fmt::memory_buffer b;
   fmt::format_to(std::back_inserter(b), "id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall\n");
-  for (const WallImpact& m : s.impacts) {
+  for (const WallImpact& m : s.impacts()) {
     fmt::format_to(std::back_inserter(b), "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", m.id,
                    m.step, m.time, m.x[0], m.x[1], m.x[2], m.normal_speed, m.tangential_speed,
                    std::hypot(m.normal_speed, m.tangential_speed),
@@ -257,11 +257,11 @@ std::string energy_row(const System& s, double t_star) {
         "the kinetic energy is not finite at step {} (t = {:.9g} s): {} has a non-finite mass, position, velocity or spin. "
         "Its mass or its forces overflow: check the materials (density, youngs_modulus) and the particle radii "
         "for values far from the physical ones",
-        s.step_count, s.time, who));
+        s.step_count(), s.time(), who));
   }
   const ContactCounts cc = s.total_counts();
-  return fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count, s.time,
-                     t_star > 0.0 ? s.time / t_star : 0.0, e.total(), e.translational, e.rotational,
+  return fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count(), s.time(),
+                     t_star > 0.0 ? s.time() / t_star : 0.0, e.total(), e.translational, e.rotational,
                      cc.pair_contacts, cc.wall_contacts);
 }
 

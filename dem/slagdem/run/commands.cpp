@@ -28,7 +28,7 @@ int report_fault(const SimulationError& e, const Run& r) {
     if (rho > c.domain.cylinder_radius) {
       more += fmt::format("\nParticle {} is outside the cylinder (at radius {:.6g} m > {:.6g} m): it went through the "
                           "wall within one step; it moves at {:.3g} m/s, {:.3g} m per step, {:.2g} R.", p.id[i], rho,
-                          c.domain.cylinder_radius, p.v[i].norm(), p.v[i].norm() * s.dt, p.v[i].norm() * s.dt / p.radius[i]);
+                          c.domain.cylinder_radius, p.v[i].norm(), p.v[i].norm() * s.dt(), p.v[i].norm() * s.dt() / p.radius[i]);
       break;
     }
   }
@@ -92,9 +92,26 @@ int restart_run(const std::string& dir, const RunOptions& opts) {
     return report_output_error(e, dir);
   }
   const parallel::Comm& comm = r->comm();
+  // (the root's view of the folder, for every process)
+  int finished = comm.root() && fs::is_regular_file(fs::path(dir) / "final_state.csv") &&
+                 fs::is_regular_file(fs::path(dir) / "summary.json");
+  parallel::broadcast_value(comm, finished);
+  if (!opts.steps && !opts.end_tstar && r->system().step_count() == r->end_step() && finished) {
+    // a finished run asked to continue with no new end: nothing is run and nothing is written
+    if (comm.root()) {
+      const double ts = r->derived().t_star;
+      const double t = r->system().time();
+      std::cerr << fmt::format(
+          "slagdem: {} is finished at step {}{}: nothing to do. To continue it: slagdem restart {} --steps N "
+          "(N more steps){}\n",
+          dir, r->system().step_count(), ts > 0.0 ? fmt::format(" (t/t* = {:.6g})", t / ts) : std::string(), dir,
+          ts > 0.0 ? fmt::format(", or --end-tstar T (until t/t* = T, e.g. {:g})", std::ceil(2.0 * t / ts)) : std::string());
+    }
+    return 0;
+  }
   if (!opts.quiet && comm.root())
     std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}{}\n", dir,
-                             r->checkpoint_loaded().filename().string(), r->system().step_count, r->end_step(),
+                             r->checkpoint_loaded().filename().string(), r->system().step_count(), r->end_step(),
                              comm.parallel() ? fmt::format(" on {} processes", comm.size()) : std::string());
   return run_and_finish(*r, opts.quiet);
 }

@@ -18,7 +18,7 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
   put<std::uint64_t>(mine, s.owned_count());
   for (std::size_t i = 0; i < s.owned_count(); ++i) pack_particle(p, i, mine);
   const std::vector<std::string> parts = comm.gather(mine);
-  std::string impacts(reinterpret_cast<const char*>(s.impacts.data()), s.impacts.size() * sizeof(WallImpact));
+  std::string impacts(reinterpret_cast<const char*>(s.impacts().data()), s.impacts().size() * sizeof(WallImpact));
   const std::vector<std::string> impact_parts = comm.gather(impacts);
   std::vector<std::string> history_parts;
   const int h = s.history_size();
@@ -50,10 +50,6 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
   }
   auto image = std::make_unique<System>(c);
   image->set_particles(std::move(all));
-  image->step_count = s.step_count;
-  image->time = s.time;
-  image->sorts = s.sorts;
-  image->kinetic_peak = s.kinetic_peak;
   if (with_history) {
     NeighborList::Saved& saved = *pair_histories;
     saved = {};
@@ -69,17 +65,21 @@ std::unique_ptr<System> gather_system(const System& s, NeighborList::Saved* pair
       merge_saved(saved, one, h);
     }
   }
-  image->neighbor_list().builds = s.neighbor_list().builds;
-  image->counts() = totals;
+  // the record of the whole run: this process's clock and counters, the totals of the counts, every
+  // process's impacts in the order they happened (by step, then particle id)
+  RunRecord rec = s.record();
+  rec.counts = totals;
+  rec.impacts.clear();
   for (const std::string& b : impact_parts) {
     const std::size_t n = b.size() / sizeof(WallImpact);
-    const std::size_t at = image->impacts.size();
-    image->impacts.resize(at + n);
-    std::memcpy(static_cast<void*>(image->impacts.data() + at), b.data(), n * sizeof(WallImpact));
+    const std::size_t at = rec.impacts.size();
+    rec.impacts.resize(at + n);
+    std::memcpy(static_cast<void*>(rec.impacts.data() + at), b.data(), n * sizeof(WallImpact));
   }
-  std::stable_sort(image->impacts.begin(), image->impacts.end(), [](const WallImpact& a, const WallImpact& b) {
+  std::stable_sort(rec.impacts.begin(), rec.impacts.end(), [](const WallImpact& a, const WallImpact& b) {
     return a.step != b.step ? a.step < b.step : a.id < b.id;
   });
+  image->restore(std::move(rec));
   return image;
 }
 

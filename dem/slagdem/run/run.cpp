@@ -143,7 +143,7 @@ void Run::create_folder(const std::string& dir, bool force) {
   folder_.emplace(dir);
   at_root([&] { folder_->open_energy(true); });
   sch_ = io::OutputSchedule{};
-  s_->kinetic_peak = {0.0, 0.0};
+  s_->restore_kinetic_peak({0.0, 0.0});
   energy_row_step_ = -1;
   write_due_outputs(false);
   start_segment();
@@ -161,7 +161,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const Continuation& how
   r->folder_.emplace(dir);
   // the outputs after the checkpoint's step dropped, energy.csv opened for appending, the frames
   // shared; when steps follow, the row and frame that only marked the earlier segment's end go too
-  const std::int64_t k = r->s_->step_count;
+  const std::int64_t k = r->s_->step_count();
   const bool continuing = how.by_host || r->end_step_ > k;
   const bool energy_at_k = !continuing || r->sch_.next_energy == k + r->schedule_.energy_every;
   const bool frame_at_k = !continuing || k == 0 ||
@@ -172,7 +172,7 @@ std::unique_ptr<Run> Run::resume(const std::string& dir, const Continuation& how
   });
   r->folder_->share_frames(comm);
   r->energy_row_step_ = energy_at_k ? k : -1;
-  r->s_->kinetic_peak = {r->sch_.max_kinetic_energy, r->sch_.max_kinetic_energy_time};
+  r->s_->restore_kinetic_peak({r->sch_.max_kinetic_energy, r->sch_.max_kinetic_energy_time});
   // the host writes a frame with every checkpoint (the gas's write times): the checkpoint's frame,
   // dropped above as the end of the earlier segment, belongs to the continued run
   if (how.by_host) r->write_frame();
@@ -205,9 +205,9 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
     sch_ = io::read_checkpoint(*ck, target);
     if (how.by_host) return;  // the host decides how far it goes
     if (how.steps) {
-      if (*how.steps < 0 || *how.steps > kMaxSteps - target.step_count)
+      if (*how.steps < 0 || *how.steps > kMaxSteps - target.step_count())
         throw InputError(fmt::format("--steps {}: more steps than a run can count (at most {} in all)", *how.steps, kMaxSteps));
-      end = target.step_count + *how.steps;
+      end = target.step_count() + *how.steps;
     }
     if (how.end_tstar) {
       if (d_.t_star <= 0) throw InputError("--end-tstar: the case has no t* (no swirl body force); use --steps");
@@ -217,9 +217,9 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
                                      *how.end_tstar, static_cast<double>(kMaxSteps) * c_.time.dt / d_.t_star, c_.time.dt));
       end = std::llround(steps);
     }
-    if (end < target.step_count)
+    if (end < target.step_count())
       throw InputError(fmt::format("{}: the checkpoint is at step {}, beyond the requested end {}", dir_s,
-                                   target.step_count, end));
+                                   target.step_count(), end));
   }, true);
   if (comm_.parallel()) {
     // every process takes its particles (by their x_build) and their pair histories from the root
@@ -228,25 +228,26 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
       std::int64_t step, sorts, builds;
       double time;
     } v{sch_, 0, 0, 0, 0.0};
+    RunRecord rec;  // the root's: the totals of the counts and every impact
     NeighborList::Saved saved;
     attach_domain();
     if (comm_.root()) {
-      v = {sch_, image->step_count, image->sorts, image->neighbor_list().builds, image->time};
+      rec = image->record();
+      v = {sch_, rec.step, rec.sorts, rec.builds, rec.time};
       saved = image->neighbor_list().save_history(image->particles());
       s_->set_particles(image->particles());
-      s_->counts() = image->counts();  // the totals, kept by the root
-      s_->impacts = image->impacts;
       image.reset();
     } else {
       s_->set_particles(Particles{});
     }
     parallel::broadcast_value(comm_, v);
     sch_ = v.sch;
-    s_->step_count = v.step;
-    s_->time = v.time;
-    s_->sorts = v.sorts;
     s_->distribute_from_build_positions(std::move(saved));
-    s_->neighbor_list().builds = v.builds;  // after the build, which counts itself
+    rec.step = v.step;  // (after the build, which counts itself)
+    rec.time = v.time;
+    rec.sorts = v.sorts;
+    rec.builds = v.builds;
+    s_->restore(std::move(rec));
   }
   parallel::broadcast_value(comm_, end);
   end_step_ = end;
@@ -256,15 +257,15 @@ void Run::load_checkpoint(const std::string& dir_s, const Continuation& how) {
 }
 
 void Run::start_segment() {
-  segment_start_step_ = s_->step_count;
+  segment_start_step_ = s_->step_count();
   segment_t0_ = clock_seconds();
 }
 
 const System* Run::output_system(NeighborList::Saved* pairs) {
   if (s_->domain() == nullptr) return s_.get();
-  if (gathered_step_ != s_->step_count) {  // (the same on every process: the gathering is collective)
+  if (gathered_step_ != s_->step_count()) {  // (the same on every process: the gathering is collective)
     gathered_ = parallel::gather_system(*s_, &gathered_histories_);
-    gathered_step_ = s_->step_count;
+    gathered_step_ = s_->step_count();
   }
   if (pairs != nullptr) *pairs = gathered_histories_;
   return gathered_.get();
@@ -279,13 +280,13 @@ void Run::release_gathered() {
 void Run::write_due_outputs(bool last) {
   if (!folder_) return;
   System& s = *s_;
-  const std::int64_t k = s.step_count;
+  const std::int64_t k = s.step_count();
   if (k == 0) {
     const double ke = s.last_step_energies().total();
-    if (ke > s.kinetic_peak.energy) s.kinetic_peak = {ke, s.time};
+    s.note_kinetic_energy(ke);
   }
-  sch_.max_kinetic_energy = s.kinetic_peak.energy;  // the peak over every step, kept by the system
-  sch_.max_kinetic_energy_time = s.kinetic_peak.time;
+  sch_.max_kinetic_energy = s.kinetic_peak().energy;  // the peak over every step, kept by the system
+  sch_.max_kinetic_energy_time = s.kinetic_peak().time;
   // a row when due, and at the last step unless it has one (a coupled run's last step: the row of
   // its interval's end, before the kick, as at every interval)
   const bool due = k >= sch_.next_energy;
@@ -320,10 +321,10 @@ void Run::checkpoint() {
 
 void Run::write_frame() {
   if (!folder_) return;
-  const std::string name = io::frame_file(s_->step_count);
+  const std::string name = io::frame_file(s_->step_count());
   if (folder_->has_frame(name)) return;
   const System* w = output_system();
-  folder_->add_frame(s_->time, name);
+  folder_->add_frame(s_->time(), name);
   at_root([&] { folder_->write_last_frame(*w); });
 }
 
@@ -333,16 +334,16 @@ int Run::run_to_end(bool quiet) {
   System& s = *s_;
   const double n = static_cast<double>(s.total_particles());  // (collective)
   std::optional<Progress> progress;
-  if (!quiet && comm_.root()) progress.emplace(s.step_count, end_step_, n, d_.t_star);
-  if (s.step_count == 0) write_due_outputs(end_step_ == 0);
-  while (s.step_count < end_step_) {
+  if (!quiet && comm_.root()) progress.emplace(s.step_count(), end_step_, n, d_.t_star);
+  if (s.step_count() == 0) write_due_outputs(end_step_ == 0);
+  while (s.step_count() < end_step_) {
     // run up to the next step that writes something, and at most kPollSteps steps, so that a signal
     // and the progress line are handled promptly
     const std::int64_t next =
-        std::min((s.step_count / kPollSteps + 1) * kPollSteps, schedule_.next_stop(sch_, s.step_count, end_step_));
-    s.advance(next - s.step_count);
-    write_due_outputs(s.step_count == end_step_);
-    if (s.step_count != end_step_) release_gathered();  // (the last step's is kept for finish)
+        std::min((s.step_count() / kPollSteps + 1) * kPollSteps, schedule_.next_stop(sch_, s.step_count(), end_step_));
+    s.advance(next - s.step_count());
+    write_due_outputs(s.step_count() == end_step_);
+    if (s.step_count() != end_step_) release_gathered();  // (the last step's is kept for finish)
     // every process stops at the same step when any of them got the signal
     const int stop = comm_.parallel() ? static_cast<int>(comm_.max(static_cast<std::int64_t>(stop_signal())))
                                       : stop_signal();
@@ -350,30 +351,30 @@ int Run::run_to_end(bool quiet) {
       checkpoint();
       // the command that continues to this segment's end (the case's end needs no option)
       const std::string more =
-          end_step_ == d_.total_steps ? std::string() : fmt::format(" --steps {}", end_step_ - s.step_count);
+          end_step_ == d_.total_steps ? std::string() : fmt::format(" --steps {}", end_step_ - s.step_count());
       if (comm_.root())
         std::cerr << (progress && isatty(STDERR_FILENO) ? "\n" : "")
                   << fmt::format("slagdem: stopped by signal {} at step {}; checkpoint written. Resume with: "
-                                 "slagdem restart {}{}\n", stop, s.step_count, folder_->path().string(), more);
+                                 "slagdem restart {}{}\n", stop, s.step_count(), folder_->path().string(), more);
       return 130;
     }
-    if (progress && progress->due()) progress->print(s.step_count, s.time, s.last_step_energies().total());
+    if (progress && progress->due()) progress->print(s.step_count(), s.time(), s.last_step_energies().total());
   }
   segment_wall_ = clock_seconds() - segment_t0_;
   segment_t0_ = -1.0;  // (closed)
   if (!quiet) {
     const double ke = s.last_step_energies().total();  // collective when no step was done
-    if (progress) progress->finish(s.step_count, s.time, ke);
+    if (progress) progress->finish(s.step_count(), s.time(), ke);
   }
   return 0;
 }
 
 void Run::advance(std::int64_t steps) {
   System& s = *s_;
-  const std::int64_t end = s.step_count + steps;
-  while (s.step_count < end) {
-    const std::int64_t next = folder_ ? schedule_.next_stop(sch_, s.step_count, end) : end;
-    s.advance(next - s.step_count);
+  const std::int64_t end = s.step_count() + steps;
+  while (s.step_count() < end) {
+    const std::int64_t next = folder_ ? schedule_.next_stop(sch_, s.step_count(), end) : end;
+    s.advance(next - s.step_count());
     write_due_outputs(false);
   }
 }
@@ -388,7 +389,7 @@ void Run::finish() {
     at_root([&] { folder_->write_final_state(*w); });
     release_gathered();
   }
-  const std::string json = summary_json(*s_, c_, d_, sch_, Segment{segment_wall_, s_->step_count - segment_start_step_});
+  const std::string json = summary_json(*s_, c_, d_, sch_, Segment{segment_wall_, s_->step_count() - segment_start_step_});
   at_root([&] { folder_->write_summary(json); });
 }
 

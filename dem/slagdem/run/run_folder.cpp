@@ -147,7 +147,7 @@ void RunFolder::rewind(std::int64_t k, bool energy_at_k, bool frame_at_k, const 
     const std::optional<std::int64_t> st = io::frame_step(e.path());
     if (!st) continue;
     if (*st > k || (*st == k && !frame_at_k)) fs::remove(e.path());
-    else frames_.emplace_back(static_cast<double>(*st) * s.dt, io::frame_file(*st));
+    else frames_.emplace_back(static_cast<double>(*st) * s.dt(), io::frame_file(*st));
   }
   std::sort(frames_.begin(), frames_.end());
   io::write_file_atomic(dir_ / "particles.pvd", io::particle_pvd(frames_));

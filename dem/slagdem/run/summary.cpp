@@ -23,7 +23,7 @@ void add_parallel(Json& j, const System& s, const Segment& seg) {
   if (dom == nullptr) return;
   const parallel::Comm& comm = dom->comm();
   const double mine[4] = {static_cast<double>(s.owned_count()), static_cast<double>(dom->ghost_count()),
-                          seg.wall_seconds - s.communication_seconds, s.communication_seconds};
+                          seg.wall_seconds - s.communication_seconds(), s.communication_seconds()};
   const std::vector<double> all = comm.all_gather(mine, 4);
   const std::int64_t migrated = comm.sum(dom->migrated());
   const std::size_t procs = all.size() / 4;
@@ -67,11 +67,11 @@ std::string summary_json(const System& s, const Case& c, const Derived& d, const
   Json j;
   j["name"] = c.name;
   j["particles"] = n;
-  j["steps"] = s.step_count;
+  j["steps"] = s.step_count();
   j["dt"] = c.time.dt;
-  j["time"] = s.time;
+  j["time"] = s.time();
   j["t_star"] = d.t_star;
-  j["t_over_tstar"] = d.t_star > 0 ? s.time / d.t_star : 0.0;
+  j["t_over_tstar"] = d.t_star > 0 ? s.time() / d.t_star : 0.0;
   j["models"] = {{"normal", c.models.normal},
                  {"tangential", c.models.tangential},
                  {"rolling", c.models.rolling},
@@ -89,7 +89,7 @@ std::string summary_json(const System& s, const Case& c, const Derived& d, const
   j["pair_contacts"] = cc.pair_contacts;
   j["wall_contacts"] = cc.wall_contacts;
   j["neighbor_builds"] = s.neighbor_list().builds;
-  j["particle_sorts"] = s.sorts;
+  j["particle_sorts"] = s.sorts();
   add_parallel(j, s, seg);
   // (a case name that is not UTF-8 is written with replacement characters)
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
