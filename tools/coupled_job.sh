@@ -48,6 +48,7 @@ run_one() {
   else
     rm -rf "$dir"
     cp -r "cases/coupled/$r/slice" "$dir"
+    "$dir/Allclean"  # (outputs of a run of the case in the source tree are not copied on)
     echo "coupled_job: $r: running $dir (log: $dir/log.slagdemFoam)"
     "$dir/Allrun"
   fi

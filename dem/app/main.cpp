@@ -162,7 +162,12 @@ int slagdem_main(int argc, char** argv) {
   cmpc->add_option("--out,-o", cmp.out, "report folder")->required();
   cmpc->add_option("--labels", cmp.labels, "one label per run (default: the run names)");
   cmpc->add_option("--reference", cmp.reference, "run folder or label whose max K is K_ref (default: the nsp-nsw run)");
-  cmpc->add_flag("--reanalyze", cmp.reanalyze, "analyse every run again (default: only runs without an analysis)");
+  double cmp_tstar = -1.0;
+  cmpc->add_flag("--reanalyze", cmp.reanalyze,
+                 "analyse every run again (default: a run whose stored analysis is not of the state asked for, "
+                 "or of an earlier state of the run)");
+  cmpc->add_option("--tstar", cmp_tstar, "compare every run at its VTK frame nearest this t/t* (default: each run's final state)")
+      ->check(CLI::NonNegativeNumber);
   cmpc->add_flag("--no-plots", no_plots, "write the report without figures");
   cmpc->add_flag("--quiet,-q", cmp.quiet, "no progress messages");
   add_analysis_options(cmpc);
@@ -229,6 +234,7 @@ int slagdem_main(int argc, char** argv) {
     }
     if (*cmpc) {
       cmp.plots = !no_plots;
+      if (cmp_tstar >= 0.0) cmp.frame = {slagdem::analysis::FrameChoice::Kind::tstar, cmp_tstar};
       cmp.analysis = an_opts;
       cmp.equilibrium = eq_opts;
       return slagdem::analysis::compare_command(cmp_dirs, cmp);

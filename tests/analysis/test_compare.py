@@ -344,6 +344,42 @@ class Compare(unittest.TestCase):
         np.testing.assert_allclose(a3["s"], fs["s"], rtol=1e-9, atol=1e-15)
         np.testing.assert_array_equal(a3["pair_contacts"], fs["pair_contacts"])
 
+    def test_a_stored_analysis_of_another_state_is_not_used(self):
+        """compare uses a run's stored analysis only when it is of the state asked for, of the run as it
+        is now: an analysis of an early frame, or of the run before it was continued, is redone."""
+        run = os.path.join(self.tmp, "stale")
+        shutil.copytree(self.wall, run)
+        frames = sorted(f for f in os.listdir(os.path.join(run, "particles")) if f.endswith(".vtp"))
+        early = int(frames[1][6:-4])
+        summary = load_json(os.path.join(run, "summary.json"))
+        early_tstar = early * summary["dt"] / summary["t_star"]
+        analysis = os.path.join(run, "analysis", "analysis.json")
+
+        def compare(*extra):
+            out = tempfile.mkdtemp(prefix="report-", dir=self.tmp)
+            r = slagdem("compare", run, "--out", os.path.join(out, "r"), "--no-plots", *extra)
+            return r.stderr
+
+        slagdem("analyze", run, "--tstar", repr(early_tstar), "--quiet")
+        self.assertEqual(load_json(analysis)["frame"]["step"], early)
+        err = compare()
+        self.assertIn("(its analysis is of the frame (--tstar)", err)
+        a = load_json(analysis)
+        self.assertEqual(a["basis"]["state"], "final_state")
+        self.assertEqual(a["frame"]["step"], summary["steps"])
+        self.assertNotIn("analysing", compare())  # now it is of the state asked for
+        # compare --tstar: every run at the frame nearest that t/t*
+        self.assertIn("analysing", compare("--tstar", repr(early_tstar)))
+        self.assertEqual(load_json(analysis)["frame"]["step"], early)
+        self.assertNotIn("analysing", compare("--tstar", repr(early_tstar)))
+        # the run continued: its final-state analysis of the earlier end is not used
+        compare()
+        slagdem("restart", run, "--steps", "400", "--quiet")
+        err = compare()
+        self.assertIn(f"its analysis is of the run at step {summary['steps']}, the run is now at step "
+                      f"{summary['steps'] + 400}", err)
+        self.assertEqual(load_json(analysis)["frame"]["step"], summary["steps"] + 400)
+
     def test_runs_of_one_name_are_labelled_by_folder(self):
         twin = os.path.join(self.tmp, "gas-twin")
         shutil.copytree(self.gas, twin)

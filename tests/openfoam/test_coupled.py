@@ -58,11 +58,25 @@ def run(cmd, cwd, check=True):
     return p
 
 
+def case_files_only(folder, names):
+    """copytree's ignore: what Allrun writes into a case (a run of the case in the source tree must
+    not change what the tests see): the time folders but 0, the mesh, dem/, logs, processor*/."""
+    if os.path.basename(folder) == "constant":
+        return {n for n in names if n == "polyMesh"}
+    if os.path.basename(folder) == "system":
+        return {n for n in names if n.startswith("decomposeParDict.np")}
+    if not os.path.isfile(os.path.join(folder, "Allrun")):
+        return set()
+    return {n for n in names if n == "dem" or n.startswith(("log.", "processor"))
+            or (n != "0" and re.fullmatch(r"[0-9.e+-]+", n))}
+
+
 def quick_case(regime, name=None, edit=None):
     """A fresh copy of the committed quick case cases/coupled/<regime>/quick, optionally edited."""
     d = os.path.join(WORK, name or regime)
     shutil.rmtree(d, ignore_errors=True)
-    shutil.copytree(os.path.join(SOURCE, "cases", "coupled", regime, "quick"), d, symlinks=True)
+    shutil.copytree(os.path.join(SOURCE, "cases", "coupled", regime, "quick"), d, symlinks=True,
+                    ignore=case_files_only)
     if edit:
         edit(d)
     return d
@@ -439,6 +453,38 @@ class Restart(unittest.TestCase):
         self.assertIn("FOAM FATAL IO ERROR", p.stdout)
         self.assertIn("entry 'demOutput'", p.stdout)
         self.assertIn("is at DEM step 1000", p.stdout)
+
+    def test_allrun_keeps_a_finished_case(self):
+        """Allrun on a case that has run to its end refuses (exit 2) and changes nothing; --force runs
+        it again from time 0."""
+        d = quick_case("nsp-sw", "allrun-again")
+        run([os.path.join(d, "Allrun")], d)
+        kept = {f: open(os.path.join(d, f), "rb").read() for f in ("log.slagdemFoam", "dem/energy.csv", "dem/summary.json")}
+        p = run([os.path.join(d, "Allrun")], d, check=False)
+        self.assertEqual(p.returncode, 2, p.stdout)
+        self.assertIn("has run to its end", p.stdout)
+        self.assertIn("./Allrun --force", p.stdout)
+        for f, text in kept.items():
+            self.assertEqual(open(os.path.join(d, f), "rb").read(), text, f)
+        p = run([os.path.join(d, "Allrun"), "--force"], d)
+        self.assertNotIn("continuing", p.stdout)
+        with open(os.path.join(d, "dem", "energy.csv"), "rb") as f:
+            self.assertEqual(f.read(), kept["dem/energy.csv"])  # the same run again, from time 0
+
+    def test_case_copies_leave_run_outputs_behind(self):
+        """What Allrun writes into a case in the source tree does not reach the tests' copies."""
+        src = os.path.join(WORK, "outputs-in-tree")
+        shutil.rmtree(src, ignore_errors=True)
+        for sub in ("0", "1e-05", "constant/polyMesh", "dem/particles", "processor0", "system"):
+            os.makedirs(os.path.join(src, sub))
+        for f in ("Allrun", "log.slagdemFoam", "0/U", "constant/couplingProperties", "system/controlDict",
+                  "system/decomposeParDict.np3", "dem/energy.csv"):
+            open(os.path.join(src, f), "w").close()
+        dst = src + "-copy"
+        shutil.rmtree(dst, ignore_errors=True)
+        shutil.copytree(src, dst, ignore=case_files_only)
+        got = sorted(os.path.relpath(os.path.join(r, f), dst) for r, _, fs in os.walk(dst) for f in fs)
+        self.assertEqual(got, ["0/U", "Allrun", "constant/couplingProperties", "system/controlDict"])
 
     def test_no_dem_folder(self):
         d = quick_case("sp-sw", "restart-no-dem")

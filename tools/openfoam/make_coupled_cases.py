@@ -37,26 +37,52 @@ VARIANTS = {
 
 ALLRUN = """#!/bin/sh
 # Runs this coupled case: the mesh, then slagdemFoam (gas + DEM). The DEM run folder is dem/.
-#   ./Allrun            one process
-#   ./Allrun -np N      N processes: decomposePar (system/decomposeParDict, numberOfSubdomains set
-#                       to N), mpirun -np N slagdemFoam -parallel, reconstructPar
-# $MPIRUN replaces "mpirun" (e.g. "mpirun --oversubscribe", or "srun" under SLURM).
+#   ./Allrun [--force] [-np N]
+#     -np N     N processes: decomposePar (system/decomposeParDict, numberOfSubdomains set to N),
+#               mpirun -np N slagdemFoam -parallel, reconstructPar
+#     --force   start again from time 0 (./Allclean first) when the case has run to its end
+# A case stopped before its end (a signal, a time limit) continues from its latest time and the
+# DEM's checkpoint; a finished one is refused without --force, so that its results stay.
+# $MPIRUN replaces "mpirun" (e.g. "srun" under SLURM); by default mpirun may place more processes
+# than cores, and runs as root.
 cd "$(dirname "$0")" || exit 1
 NP=1
-if [ "$1" = "-np" ]; then NP=$2; shift 2; fi
+FORCE=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        -np) NP=$2; shift 2 || { echo "Allrun: -np needs a number of processes" >&2; exit 2; } ;;
+        --force) FORCE=1; shift ;;
+        *) echo "Allrun: unknown argument '$1' (usage: ./Allrun [--force] [-np N])" >&2; exit 2 ;;
+    esac
+done
 case "$NP" in
     ''|*[!0-9]*|0) echo "Allrun: -np needs a number of processes >= 1, got '$NP'" >&2; exit 2 ;;
 esac
-[ $# -eq 0 ] || { echo "Allrun: unknown arguments: $* (usage: ./Allrun [-np N])" >&2; exit 2; }
+if [ -f dem/summary.json ]; then
+    if [ "$FORCE" -eq 0 ]; then
+        echo "Allrun: $(pwd) has run to its end (dem/summary.json); its results are kept." >&2
+        echo "  To run it again from time 0: ./Allrun --force (removes them first, as ./Allclean does)." >&2
+        echo "  To go further: raise endTime in system/controlDict and run the solver again (see README)." >&2
+        exit 2
+    fi
+    ./Allclean
+fi
 : "${WM_PROJECT_DIR:=/usr/share/openfoam}"
 : "${FOAM_ETC:=$WM_PROJECT_DIR/etc}"
 export WM_PROJECT_DIR FOAM_ETC
 # the solver: $SLAGDEM_FOAM, else the build of this checkout, else slagdemFoam on the PATH
 SOLVER=${SLAGDEM_FOAM:-../../../../build/solver/slagdemFoam}
 [ -x "$SOLVER" ] || SOLVER=slagdemFoam
+command -v "$SOLVER" > /dev/null 2>&1 || {
+    echo "Allrun: slagdemFoam not found: build it (tools/build.sh), install it (cmake --install), or set SLAGDEM_FOAM" >&2
+    exit 2
+}
+# a stopped case continues: its solver log grows instead of being replaced
+LOG=">"
+[ -d dem ] && LOG=">>" && echo "Allrun: continuing $(pwd) from its latest time"
 blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed: see log.blockMesh"; exit 1; }
 if [ "$NP" -eq 1 ]; then
-    "$SOLVER" > log.slagdemFoam 2>&1 || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
+    eval "\\"\\$SOLVER\\" $LOG log.slagdemFoam 2>&1" || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
 else
     DICT=system/decomposeParDict
     if [ "$NP" -ne 2 ]; then  # the committed dictionary is for 2
@@ -64,9 +90,13 @@ else
         sed -e "s/^numberOfSubdomains .*/numberOfSubdomains $NP;/" \\
             -e "s/^\\( *n  *\\)(1 [0-9]* 1);/\\1(1 $NP 1);/" system/decomposeParDict > "$DICT"
     fi
-    decomposePar -force -decomposeParDict "$DICT" > log.decomposePar 2>&1 \\
+    [ -d processor0 ] || decomposePar -force -decomposeParDict "$DICT" > log.decomposePar 2>&1 \\
         || { echo "decomposePar failed: see log.decomposePar"; exit 1; }
-    ${MPIRUN:-mpirun} -np "$NP" "$SOLVER" -parallel -decomposeParDict "$DICT" > log.slagdemFoam 2>&1 \\
+    if [ -z "$MPIRUN" ]; then
+        MPIRUN="mpirun --oversubscribe"
+        [ "$(id -u)" -eq 0 ] && MPIRUN="$MPIRUN --allow-run-as-root"
+    fi
+    eval "$MPIRUN -np \\"\\$NP\\" \\"\\$SOLVER\\" -parallel -decomposeParDict \\"\\$DICT\\" $LOG log.slagdemFoam 2>&1" \\
         || { echo "slagdemFoam -parallel failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
     reconstructPar > log.reconstructPar 2>&1 || { echo "reconstructPar failed: see log.reconstructPar"; exit 1; }
 fi

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slagdem/io/case_reader.hpp"
+#include "slagdem/io/checkpoint.hpp"
 #include "slagdem/io/csv.hpp"
 #include "slagdem/io/output.hpp"
 
@@ -112,6 +113,71 @@ std::string frame_kind_name(const FrameChoice& f) {
     case FrameChoice::Kind::tstar: return "frame (--tstar)";
     default: return "final_state";
   }
+}
+
+// The last step of a run's energy.csv (how far the run has got); -1 without rows.
+std::int64_t last_energy_step(const fs::path& dir) {
+  std::ifstream in(dir / "energy.csv", std::ios::binary);
+  if (!in) return -1;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff back = std::min<std::streamoff>(size, 4096);
+  in.seekg(size - back);
+  std::string tail(static_cast<std::size_t>(back), '\0');
+  in.read(tail.data(), back);
+  std::istringstream lines(tail);
+  std::string line, last;
+  while (std::getline(lines, line))
+    if (!line.empty() && line[0] >= '0' && line[0] <= '9') last = line;
+  if (last.empty()) return -1;
+  return std::strtoll(last.c_str(), nullptr, 10);
+}
+
+// What an analysis is of (analysis.json "basis"; see write_analysis).
+Json analysis_basis(const Case& c, std::int64_t run_steps, const FrameChoice& requested, const Options& o,
+                    const EquilibriumOptions& e) {
+  Json b;
+  b["case_digest"] = fmt::format("{:016x}", io::case_digest(c));
+  b["run_steps"] = run_steps;
+  b["state"] = frame_kind_name(requested);
+  b["requested"] = requested.kind == FrameChoice::Kind::final_state ? Json(nullptr) : jnum(requested.value);
+  b["options"] = {{"bins", o.bins},
+                  {"bin_width", jnum(o.bin_width)},
+                  {"near_wall_width", jnum(o.near_wall_width)},
+                  {"contact_tolerance", jnum(o.contact_tolerance)},
+                  {"coverage_cells_per_radius", o.coverage_cells_per_radius},
+                  {"impact_speed_bins", o.impact_speed_bins},
+                  {"impact_angle_bin", jnum(o.impact_angle_bin)}};
+  b["equilibrium"] = {{"window", jnum(e.window)},
+                      {"drift_tolerance", jnum(e.drift_tolerance)},
+                      {"cv_tolerance", jnum(e.cv_tolerance)},
+                      {"floor", jnum(e.floor)},
+                      {"min_samples", e.min_samples}};
+  return b;
+}
+
+// Why the analysis stored in `dir` is not the one asked for ("" when it is).
+std::string stale_reason(const fs::path& dir, const Json& want) {
+  const fs::path aj = dir / "analysis" / "analysis.json";
+  if (!fs::is_regular_file(aj) || !fs::is_regular_file(dir / "analysis" / "metrics.csv")) return "no analysis yet";
+  std::ifstream in(aj);
+  const Json have = Json::parse(in, nullptr, false);
+  if (!have.is_object() || !have.contains("basis")) return "its analysis does not record what it is of";
+  const Json& b = have.at("basis");
+  if (b.value("case_digest", Json()) != want["case_digest"]) return "its analysis is of another run (another case)";
+  if (b.value("state", Json()) != want["state"] || b.value("requested", Json()) != want["requested"]) {
+    const auto what = [](const Json& x) {
+      const Json r = x.value("requested", Json());
+      return x.value("state", std::string("?")) + (r.is_number() ? fmt::format(" {}", r.dump()) : std::string());
+    };
+    return fmt::format("its analysis is of the {}, asked: the {}", what(b), what(want));
+  }
+  if (b.value("run_steps", Json()) != want["run_steps"])
+    return fmt::format("its analysis is of the run at step {}, the run is now at step {}", b.value("run_steps", Json()).dump(),
+                       want["run_steps"].dump());
+  if (b.value("options", Json()) != want["options"] || b.value("equilibrium", Json()) != want["equilibrium"])
+    return "its analysis was made with other analysis options";
+  return "";
 }
 
 void add(std::vector<Metric>& m, const std::string& group, const std::string& key, double v, const std::string& unit,
@@ -257,6 +323,8 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   r.opts = o;
   r.eq_opts = eo;
   r.frame = frame;
+  r.requested = frame;
+  r.run_steps = last_energy_step(dir);
   const Derived dv = derive(r.config);
   r.t_star = dv.t_star;
   r.dt = r.config.time.dt;
@@ -401,6 +469,7 @@ void write_analysis(const RunAnalysis& r, const std::string& out_dir) {
     const ImpactSummary& im = r.imp;
     Json j;
     j["run"] = {{"dir", r.dir}, {"name", r.name}, {"t_star", jnum(r.t_star)}, {"dt", jnum(r.dt)}};
+    j["basis"] = analysis_basis(r.config, r.run_steps, r.requested, r.opts, r.eq_opts);
     j["frame"] = {{"kind", frame_kind_name(r.frame)},
                   {"note", r.note},
                   {"requested", r.frame.kind == FrameChoice::Kind::final_state ? Json(nullptr) : jnum(r.frame.value)},
@@ -647,10 +716,13 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
   std::vector<std::vector<Metric>> metrics;
   std::vector<std::string> names, frames;
   for (const fs::path& d : dirs) {
-    const fs::path aj = d / "analysis" / "analysis.json";
-    if (o.reanalyze || !fs::is_regular_file(aj) || !fs::is_regular_file(d / "analysis" / "metrics.csv")) {
-      if (!o.quiet) std::cerr << "slagdem compare: analysing " << d.string() << "\n";
-      const RunAnalysis r = analyze_run(d.string(), FrameChoice{}, o.analysis, o.equilibrium);
+    // the stored analysis is used only when it is of the state asked for, of this run as it is now
+    const std::string why =
+        o.reanalyze ? std::string("--reanalyze")
+                    : stale_reason(d, analysis_basis(read_run_case(d), last_energy_step(d), o.frame, o.analysis, o.equilibrium));
+    if (!why.empty()) {
+      if (!o.quiet) std::cerr << "slagdem compare: analysing " << d.string() << " (" << why << ")\n";
+      const RunAnalysis r = analyze_run(d.string(), o.frame, o.analysis, o.equilibrium);
       if (!r.note.empty()) std::cerr << "slagdem compare: note: " << d.string() << ": " << r.note << "\n";
       write_analysis(r, (d / "analysis").string());
     }

@@ -39,7 +39,9 @@ struct RunAnalysis {
   std::string dir, name;
   Case config;
   double t_star = 0.0, dt = 0.0;
-  FrameChoice frame;
+  FrameChoice frame;      // the state analysed
+  FrameChoice requested;  // the state asked for (final_state: the last frame of an unfinished run)
+  std::int64_t run_steps = -1;  // how far the run had got: the last step of its energy.csv
   std::string note;  // e.g. "no final_state.csv: analysed the last frame"
   Snapshot snap;
   Options opts;
@@ -59,7 +61,9 @@ struct RunAnalysis {
 RunAnalysis analyze_run(const std::string& dir, const FrameChoice& frame, const Options& o,
                         const EquilibriumOptions& e);
 
-// Writes analysis.json and the CSVs into out_dir (replaced as a whole: written beside it first).
+// Writes analysis.json and the CSVs into out_dir. analysis.json's "basis" says what the analysis
+// is of: the run's case (its digest) and how far the run had got, the state asked for and the
+// options; `compare` analyses a run again when its stored basis is not the one it asks for. (replaced as a whole: written beside it first).
 void write_analysis(const RunAnalysis& r, const std::string& out_dir);
 
 // The rows of a metrics.csv written by write_analysis.
@@ -73,7 +77,8 @@ struct CompareOptions {
   std::vector<std::string> labels;  // one per run (default: the run's name)
   std::string reference;            // label, run name or run folder (default: the run whose name has nsp-nsw)
   std::string out;                  // report folder
-  bool reanalyze = false;           // analyse even runs that have an analysis
+  bool reanalyze = false;           // analyse even runs whose analysis is of the state asked for
+  FrameChoice frame;                // the state of every run to compare (default: its final state)
   bool plots = true;                // run the Python figure script
   bool quiet = false;
   Options analysis;
