@@ -22,7 +22,7 @@ other regimes at 1e-8 s. This script measures whether that matters, in one comma
 
 Runs go to --work (never into the repository). --reuse keeps run folders that already hold a
 summary.json and were made by the same command (for re-analysis); without it every run is made afresh (--force).
-Only /usr/bin/python3 (numpy, matplotlib) and build/dem/slagdem are used; the binary is copied
+Only /usr/bin/python3 (numpy, matplotlib) and build/dem/slagdem ($SLAGDEM if set) are used; the binary is copied
 into --work at the start and every run uses that copy (a rebuild meanwhile cannot mix builds).
 """
 import argparse
@@ -44,7 +44,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-SLAGDEM = os.path.join(REPO, "build", "dem", "slagdem")
+SLAGDEM = os.environ.get("SLAGDEM", os.path.join(REPO, "build", "dem", "slagdem"))  # the binary ($SLAGDEM)
 CASE = os.path.join(REPO, "cases", "body-force", "sp-sw", "slice.yaml")
 
 DTS = (1e-10, 1e-9, 1e-8)          # s; the first is the reference of each model
@@ -426,7 +426,7 @@ def main(argv=None):
     w("")
     dem_note = ("" if binfo.get("dem_local_changes", 0) == 0 else
                 f", with {binfo['dem_local_changes']} locally modified or new file(s) under dem/ at the time")
-    w(f"All runs used one copy of `build/dem/slagdem` taken at the start (built {binfo['source_mtime']}, "
+    w(f"All runs used one copy of `{os.path.relpath(binfo['source'], REPO)}` taken at the start (built {binfo['source_mtime']}, "
       f"sha256 `{binfo['sha256'][:16]}…`; repository HEAD {binfo.get('head', '?')}{dem_note}).")
     w("")
     w("## Setup")
