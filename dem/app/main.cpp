@@ -1,4 +1,5 @@
 // The `slagdem` command: run, check and restart DEM cases; analyse and compare run folders.
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -24,6 +25,25 @@
 #include "slagdem/system.hpp"
 
 namespace {
+
+// Checks of numeric options, in slagdem's words (CLI11's own print their range to 300 digits).
+CLI::Validator number_check(bool strict, bool integer) {
+  return CLI::Validator(
+      [strict, integer](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        bool ok = !text.empty() && end != text.c_str() && *end == '\0' && std::isfinite(v) && (strict ? v > 0 : v >= 0);
+        if (integer) ok = ok && text.find_first_not_of("0123456789+") == std::string::npos;
+        return ok ? std::string()
+                  : fmt::format("must be {} {} 0, got '{}'", integer ? "a whole number" : "a finite number",
+                                strict ? ">" : ">=", text);
+      },
+      integer ? (strict ? "INTEGER > 0" : "INTEGER >= 0") : (strict ? "NUMBER > 0" : "NUMBER >= 0"));
+}
+const CLI::Validator kPositive = number_check(true, false);
+const CLI::Validator kNonNegative = number_check(false, false);
+const CLI::Validator kPositiveInt = number_check(true, true);
+const CLI::Validator kNonNegativeInt = number_check(false, true);
 
 int check(const std::string& path, const std::vector<std::string>& overrides) {
   const slagdem::Case c = slagdem::io::read_case(path, overrides);
@@ -114,31 +134,31 @@ int slagdem_main(int argc, char** argv) {
 
   CLI::App* rst = app.add_subcommand("restart", "continue a run from its newest valid checkpoint");
   rst->add_option("dir", restart_dir, "run folder")->required();
-  auto* o_steps = rst->add_option("--steps", more_steps, "run this many more steps")->check(CLI::NonNegativeNumber);
-  auto* o_end = rst->add_option("--end-tstar", end_tstar, "run until t/t* reaches this")->excludes(o_steps)->check(CLI::NonNegativeNumber);
+  auto* o_steps = rst->add_option("--steps", more_steps, "run this many more steps")->check(kNonNegativeInt);
+  auto* o_end = rst->add_option("--end-tstar", end_tstar, "run until t/t* reaches this")->excludes(o_steps)->check(kNonNegative);
   rst->add_flag("--quiet,-q", opts.quiet, "no progress line");
 
   // analysis options shared by `analyze` and `compare`
   slagdem::analysis::Options an_opts;
   slagdem::analysis::EquilibriumOptions eq_opts;
   auto add_analysis_options = [&](CLI::App* sub) {
-    sub->add_option("--bins", an_opts.bins, "radial profile bins (default 40)")->check(CLI::PositiveNumber);
+    sub->add_option("--bins", an_opts.bins, "radial profile bins (default 40)")->check(kPositiveInt);
     sub->add_option("--bin-width", an_opts.bin_width, "profile bin width in particle diameters (default 0.25)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     sub->add_option("--near-wall-width", an_opts.near_wall_width,
                     "width W of the near-wall region in m (default: max(R_c - r', 5 d))")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     sub->add_option("--contact-tolerance", an_opts.contact_tolerance,
                     "count a contact when the gap is below this fraction of R (default 0: overlap > 0)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     sub->add_option("--coverage-resolution", an_opts.coverage_cells_per_radius,
                     "wall-coverage raster cells per particle radius (default 16)")
-        ->check(CLI::PositiveNumber);
-    sub->add_option("--window", eq_opts.window, "equilibrium window W in t* (default 10)")->check(CLI::PositiveNumber);
+        ->check(kPositiveInt);
+    sub->add_option("--window", eq_opts.window, "equilibrium window W in t* (default 10)")->check(kPositive);
     sub->add_option("--drift-tol", eq_opts.drift_tolerance, "equilibrium: largest relative drift of the window mean (0.05)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     sub->add_option("--cv-tol", eq_opts.cv_tolerance, "equilibrium: largest coefficient of variation (0.05)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
   };
 
   std::string an_dir, an_out;
@@ -148,8 +168,8 @@ int slagdem_main(int argc, char** argv) {
   CLI::App* ana = app.add_subcommand("analyze", "wall-layer analysis of a run folder -> DIR/analysis/");
   ana->add_option("dir", an_dir, "run folder")->required();
   auto* o_frame = ana->add_option("--frame", an_frame, "analyse the VTK frame nearest this step (default: final_state.csv)")
-                      ->check(CLI::NonNegativeNumber);
-  ana->add_option("--tstar", an_tstar, "analyse the VTK frame nearest this t/t*")->excludes(o_frame)->check(CLI::NonNegativeNumber);
+                      ->check(kNonNegativeInt);
+  ana->add_option("--tstar", an_tstar, "analyse the VTK frame nearest this t/t*")->excludes(o_frame)->check(kNonNegative);
   ana->add_option("--out", an_out, "output folder (default DIR/analysis)");
   ana->add_flag("--quiet,-q", an_quiet, "no summary");
   add_analysis_options(ana);
@@ -167,7 +187,7 @@ int slagdem_main(int argc, char** argv) {
                  "analyse every run again (default: a run whose stored analysis is not of the state asked for, "
                  "or of an earlier state of the run)");
   cmpc->add_option("--tstar", cmp_tstar, "compare every run at its VTK frame nearest this t/t* (default: each run's final state)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   cmpc->add_flag("--no-plots", no_plots, "write the report without figures");
   cmpc->add_flag("--quiet,-q", cmp.quiet, "no progress messages");
   add_analysis_options(cmpc);
@@ -178,8 +198,8 @@ int slagdem_main(int argc, char** argv) {
   CLI::App* swc = app.add_subcommand("sweep", "run a case at every point of a parameter sweep -> DIR/points/, DIR/sweep.csv, figures");
   swc->add_option("sweep", sw_file, "sweep file (YAML; tools/analysis/README.md, Sweeps)")->required();
   swc->add_option("--out,-o", sw.out, "sweep folder (created, or continued when it holds this sweep)")->required();
-  swc->add_option("-j,--jobs", sw.jobs, "points at a time (default: the number of cores / --mpi)")->check(CLI::PositiveNumber);
-  swc->add_option("--mpi", sw.mpi, "processes per point (mpirun -np K; $MPIRUN names the launcher)")->check(CLI::PositiveNumber);
+  swc->add_option("-j,--jobs", sw.jobs, "points at a time (default: the number of cores / --mpi)")->check(kPositiveInt);
+  swc->add_option("--mpi", sw.mpi, "processes per point (mpirun -np K; $MPIRUN names the launcher)")->check(kPositiveInt);
   swc->add_flag("--dry-run", sw.dry_run, "list the points and what would be done; run nothing");
   swc->add_option("--reuse", sw.reuse, "another sweep folder: its finished points of the same case (name and end aside) are copied in (repeatable)");
   swc->add_flag("--no-plots", sw_no_plots, "write sweep.csv without figures");

@@ -256,6 +256,19 @@ class Section {
     return node_;
   }
   [[noreturn]] void missing(std::string_view key, std::string_view allowed) const {
+    // a quote left open swallows the lines after it, the missing key among them (the line breaks
+    // folded into spaces): point at the quote
+    const std::string swallowed = fmt::format("{}:", key);
+    for (const auto& f : fields_) {
+      if (!f.v.IsScalar() || !is_quoted(f.v)) continue;
+      const std::string& text = f.v.Scalar();
+      for (std::size_t k = text.find(swallowed); k != std::string::npos; k = text.find(swallowed, k + 1))
+        if (k > 0 && std::isspace(static_cast<unsigned char>(text[k - 1])))
+          r_.fail(f.loc, sub(f.key),
+                  fmt::format("a quoted value that runs on over the lines after it, through the required key '{}'",
+                              sub(key)),
+                  "close the quote where the value ends");
+    }
     r_.fail(node_, sub(key), "missing required key", allowed);
   }
 

@@ -1,0 +1,20 @@
+# bad input: a boolean for the z boundary
+# category: wrong-type
+# where: case:here
+# key: domain.z_boundary
+# says: unknown value 'true'
+# says: valid: periodic, walls
+name: bad-input-base
+domain: {cylinder_radius: 0.02, z_min: 0.0, z_max: 0.001, z_boundary: true}   # <-- here
+materials:
+  particle: {density: 1100, youngs_modulus: 3.0e9, poisson_ratio: 0.37}
+  wall:     {density: 1100, youngs_modulus: 3.0e9, poisson_ratio: 0.37}
+interactions:
+  - {pair: particle-particle, restitution: 0.9, friction: 0.3}
+  - {pair: particle-wall, restitution: 0.9, friction: 0.3}
+particles:
+  count: 10
+  radius: 1.0e-4
+  insertion: {type: random_cylinder, radius: 0.005, seed: 1}
+body_force: {type: swirl, omega: 200, tangential_ratio: 2.29, cutoff_radius: 0.019}
+time: {dt: 1.0e-8, steps: 10}
