@@ -148,6 +148,10 @@ class Compare(unittest.TestCase):
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", png)
             self.assertGreater(os.path.getsize(path), 10000, png)
             self.assertIn(f"]({png})", md)
+            pdf = png[:-4] + ".pdf"  # the same figure as a vector file, linked from the report
+            with open(os.path.join(self.report, pdf), "rb") as f:
+                self.assertEqual(f.read(5), b"%PDF-", pdf)
+            self.assertIn(f"]({pdf})", md)
             for c in csvs:
                 self.assertTrue(os.path.isfile(os.path.join(self.report, c)), c)
                 self.assertIn(f"]({c})", md)

@@ -6,7 +6,8 @@
 
 Every run folder must hold an analysis (DIR/analysis/ written by `slagdem analyze`): the figures
 are made from its CSVs (state.csv, profiles.csv, analysis.json) and from the run's energy.csv and
-wall_impacts.csv. Each figure PNG gets the CSV of the numbers it shows beside it:
+wall_impacts.csv. Each figure is written as PNG and PDF (vector; the particles of the top views and of the wall
+close-up rasterized, to keep the files small), with the CSV of the numbers it shows beside it:
 
   k_star.png      k_star.csv (label,t_over_tstar,k_star) + k_star_plateaus.csv
   topview.png     topview.csv (label,id,x,y,z,speed,radius)
@@ -43,6 +44,21 @@ def say(msg):
 
 
 write_csv = sio.write_csv
+
+
+def save_figure(fig, out, stem, dpi):
+    """stem.png and stem.pdf in out."""
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(out, f"{stem}.{ext}"), dpi=dpi)
+    plt.close(fig)
+
+
+def state_time(r):
+    """The analysed state's time, for a panel title: t/t* with a body force, else t in ms."""
+    f = r.analysis["frame"]
+    if f.get("t_over_tstar") is not None and f["t_over_tstar"] > 0:
+        return f"t/t* = {f['t_over_tstar']:.4g}"
+    return f"t = {1e3 * f['time']:.4g} ms" if f.get("time") is not None else "t unknown"
 
 
 class Run:
@@ -129,9 +145,8 @@ def plot_k_star(runs, out, k_ref, ref_label, ref_index=0):
     ax.set_title(f"K*, K_ref = max K of {ref_label} = {k_ref:.3g} J; plateaus: dot at t_eq, dashed mean, band ± std",
                  fontsize=9)
     ax.grid(True, alpha=0.35)
-    ax.legend(fontsize=8)
-    fig.savefig(os.path.join(out, "k_star.png"), dpi=150)
-    plt.close(fig)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    save_figure(fig, out, "k_star", 150)
     write_csv(os.path.join(out, "k_star.csv"), ["label", "t_over_tstar", "k_star"],
               [(r.label, a, b) for r, t, k in series for a, b in zip(t, k)])
     write_csv(os.path.join(out, "k_star_plateaus.csv"),
@@ -158,22 +173,20 @@ def plot_topview(runs, out):
         x, y, rad, sp = (1e3 * s["x"][order], 1e3 * s["y"][order], 1e3 * s["radius"][order], s["speed"][order])
         if x.size:
             ax.add_collection(EllipseCollection(2 * rad, 2 * rad, np.zeros_like(rad), units="xy",
-                                                offsets=np.column_stack([x, y]), offset_transform=ax.transData,
+                                                offsets=np.column_stack([x, y]), offset_transform=ax.transData, rasterized=True,
                                                 cmap=cmap, norm=norm, array=sp, edgecolors="none"))
         ax.add_patch(plt.Circle((0, 0), 1e3 * r.rc, fill=False, color="0.25", lw=1.0))
         ax.set_xlim(-extent, extent)
         ax.set_ylim(-extent, extent)
         ax.set_aspect("equal")
-        t = r.analysis["frame"]["t_over_tstar"]
-        ax.set_title(f"{r.label}  (t/t* = {t:.3g})" if t is not None else r.label, fontsize=9)
+        ax.set_title(f"{r.label}\n{state_time(r)}", fontsize=9)
         ax.set_xlabel("x [mm]")
         ax.set_ylabel("y [mm]")
         ax.tick_params(labelsize=8)
         for k in order:
             rows.append((r.label, int(s["id"][k]), s["x"][k], s["y"][k], s["z"][k], s["speed"][k], s["radius"][k]))
     fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=axes.ravel().tolist(), label="|v| [m/s]", shrink=0.85)
-    fig.savefig(os.path.join(out, "topview.png"), dpi=200)
-    plt.close(fig)
+    save_figure(fig, out, "topview", 200)
     write_csv(os.path.join(out, "topview.csv"), ["label", "id", "x", "y", "z", "speed", "radius"], rows)
     return vmax
 
@@ -243,23 +256,22 @@ def plot_wall_patch(runs, out, width_d):
         for j in order:
             c = cmap(norm(s[j] / d))
             ax.plot_surface(1e3 * (u[j] + rad[j] * sx), 1e3 * (z[j] + rad[j] * sy), 1e3 * (s[j] + rad[j] * sz),
-                            color=c, lw=0, shade=True, antialiased=False)
+                            color=c, lw=0, shade=True, antialiased=False, rasterized=True)
             rows.append((r.label, int(r.state["id"][idx[j]]), u[j], z[j], s[j], rad[j], s[j] / d, theta0))
         ax.set_xlim(-0.5e3 * width - 1e3 * r.d / 2, 0.5e3 * width + 1e3 * r.d / 2)  # whole spheres at the edges
         ax.set_ylim(-1e3 * r.d / 2, 1e3 * (height + r.d / 2))
         ax.set_zlim(0, 1e3 * (smax + r.d / 2))
         ax.set_box_aspect((width + r.d, height + r.d, smax + r.d / 2), zoom=1.15)
         ax.view_init(elev=28, azim=-62)
-        ax.set_xlabel("along the wall, R_c Δθ [mm]", fontsize=7)
-        ax.set_ylabel("z [mm]", fontsize=7)
-        ax.set_zlabel("distance from the wall [mm]", fontsize=7)
-        ax.tick_params(labelsize=6)
-        ax.set_title(f"{r.label}: {idx.size} particles, θ0 = {math.degrees(theta0):.0f}°", fontsize=9)
+        ax.set_xlabel("along the wall, R_c Δθ [mm]", fontsize=8)
+        ax.set_ylabel("z [mm]", fontsize=8)
+        ax.set_zlabel("distance from the wall [mm]", fontsize=8)
+        ax.tick_params(labelsize=8)
+        ax.set_title(f"{r.label}, {state_time(r)}: {idx.size} particles, θ0 = {math.degrees(theta0):.0f}°", fontsize=9)
     fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95, wspace=0.0, hspace=0.08)
     cax = fig.add_axes([0.92, 0.2, 0.015, 0.6])
     fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), cax=cax, label="s / d (distance from the wall)")
-    fig.savefig(os.path.join(out, "wall_patch.png"), dpi=150)
-    plt.close(fig)
+    save_figure(fig, out, "wall_patch", 150)
     write_csv(os.path.join(out, "wall_patch.csv"), ["label", "id", "u", "z", "s", "radius", "s_over_d", "theta0"], rows)
 
 
@@ -271,7 +283,7 @@ def plot_profiles(runs, out):
     for r in runs:
         p = r.profile
         x = p["s_mid_over_d"]
-        axes[0].plot(x, p["solid_fraction"], lw=1.4, label=r.label)
+        axes[0].plot(x, p["solid_fraction"], lw=1.4, label=f"{r.label} ({state_time(r)})")
         axes[1].plot(x, p["number_density"] * 1e-9, lw=1.4, label=r.label)
         has = p["count"] > 0
         axes[2].plot(x[has], p["mean_speed"][has], lw=1.4, marker=".", ms=3, label=r.label)
@@ -286,8 +298,7 @@ def plot_profiles(runs, out):
         ax.grid(True, alpha=0.35)
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"dotted: W = {wall_d:.3g} d (near-wall region)", fontsize=8)
-    fig.savefig(os.path.join(out, "profiles.png"), dpi=150)
-    plt.close(fig)
+    save_figure(fig, out, "profiles", 150)
     write_csv(os.path.join(out, "profiles.csv"),
               ["label", "s_mid_over_d", "solid_fraction", "number_density", "count", "mean_speed"], rows)
 
@@ -303,22 +314,22 @@ def plot_impacts(runs, out, speed_bins=25, angle_bin=5.0):
     rows = []
     for r in runs:
         if r.impacts is None or not r.impacts["speed"].size:
-            axes[0].plot([], [], label=f"{r.label} (no impacts)")
+            axes[0].plot([], [], label=f"{r.label} (no impacts to {state_time(r)})")
             continue
         n = r.impacts["speed"].size
         for ax, q, edges in ((axes[0], "speed", sp_edges), (axes[1], "angle_deg", an_edges)):
             counts, _ = np.histogram(r.impacts[q], bins=edges)
             frac = counts / n
-            ax.stairs(frac, edges, lw=1.5, label=f"{r.label} ({n})")
+            ax.stairs(frac, edges, lw=1.5, label=f"{r.label} ({n} to {state_time(r)})")
             rows += [(r.label, q, edges[k], edges[k + 1], int(counts[k]), frac[k]) for k in range(counts.size)]
     axes[0].set_xlabel("impact speed [m/s]")
     axes[1].set_xlabel("impact angle from the wall plane [deg] (90 = head-on)")
     for ax in axes:
         ax.set_ylabel("share of the run's impacts")
         ax.grid(True, alpha=0.35)
-    axes[0].legend(fontsize=8)
-    fig.savefig(os.path.join(out, "impacts.png"), dpi=150)
-    plt.close(fig)
+    # the legend beside the panels, off the histograms (a spike can stand anywhere)
+    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    save_figure(fig, out, "impacts", 150)
     write_csv(os.path.join(out, "impacts.csv"), ["label", "quantity", "bin_lo", "bin_hi", "count", "fraction"], rows)
 
 

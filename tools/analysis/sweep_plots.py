@@ -77,9 +77,11 @@ def write_csv(path, header, rows):
 
 
 def save(fig, path, **kw):
+    """path (a .png) and the same figure as PDF beside it."""
     fig.savefig(path, dpi=DPI, **kw)
+    fig.savefig(os.path.splitext(path)[0] + ".pdf", **kw)
     plt.close(fig)
-    say(f"wrote {path}")
+    say(f"wrote {path} (and .pdf)")
 
 
 def to_float(text):

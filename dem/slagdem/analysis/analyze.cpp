@@ -901,7 +901,9 @@ int compare_command(const std::vector<std::string>& dirs_in, const CompareOption
   if (!fig_status.empty()) md += "**Figures " + fig_status + "**\n\n";
   for (const FigureInfo& f : figures()) {
     if (!fs::is_regular_file(out / f.png)) continue;
-    md += fmt::format("### {}\n\n![{}]({})\n\n{}. Numbers: ", f.png, f.caption, f.png, f.caption);
+    const std::string pdf = fs::path(f.png).replace_extension(".pdf").string();
+    md += fmt::format("### {}\n\n![{}]({})\n\n{}. {}Numbers: ", f.png, f.caption, f.png, f.caption,
+                      fs::is_regular_file(out / pdf) ? fmt::format("Vector: [{}]({}). ", pdf, pdf) : std::string());
     for (std::size_t k = 0; k < f.csvs.size(); ++k) md += fmt::format("{}[{}]({})", k ? ", " : "", f.csvs[k], f.csvs[k]);
     md += ".\n\n";
   }
