@@ -312,7 +312,13 @@ class Compare(unittest.TestCase):
                 "--set", "body_force.type=none", "--set", "time.steps=1000",
                 "--set", "output={energy_every: 100, frame_every_tstar: 0, checkpoint_every_tstar: 0}")
         e = columns(os.path.join(nobf, "energy.csv"))
-        self.assertTrue(np.all(e["t_over_tstar"] == 0))
+        self.assertNotIn("t_over_tstar", e)  # no t*, no column of zeros
+        summary = load_json(os.path.join(nobf, "summary.json"))
+        self.assertIsNone(summary["t_star"])
+        self.assertIsNone(summary["t_over_tstar"])
+        said = slagdem("analyze", nobf).stdout
+        self.assertNotIn("body-force region", said)
+        self.assertNotIn("nan", said)
         out = os.path.join(self.tmp, "report-nobf")
         r = slagdem("compare", self.gas, nobf, "--out", out, "--labels", "gas", "drag", "--quiet")
         self.assertEqual(r.returncode, 0)

@@ -315,6 +315,39 @@ class Restart(unittest.TestCase):
             shutil.rmtree(tmp)
 
 
+    def test_energy_columns_without_tstar(self):
+        """Without a swirl body force there is no t*: energy.csv has no t_over_tstar column, and a folder
+        of an older slagdem that has it (with zeros) is continued with it."""
+        tmp = tempfile.mkdtemp(prefix="slagdem-restart-")
+        try:
+            d = os.path.join(tmp, "r")
+            slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20", "--set",
+                    "particles.count=50", "--set", "body_force.type=none",
+                    "--set", "output={energy_every: 10, frame_every_tstar: 0, checkpoint_every_tstar: 0}", check=True)
+            head, rows = read_csv(os.path.join(d, "energy.csv"))
+            self.assertNotIn("t_over_tstar", head)
+            self.assertEqual([len(r) for r in rows], [len(head)] * 3)
+            slagdem("restart", d, "--steps", "10", "--quiet", check=True)
+            head, rows = read_csv(os.path.join(d, "energy.csv"))
+            self.assertNotIn("t_over_tstar", head)
+            self.assertEqual([int(r[0]) for r in rows], [0, 10, 20, 30])
+            # the older layout: a t_over_tstar column of zeros, kept when the run goes on
+            with open(os.path.join(d, "energy.csv")) as f:
+                lines = f.read().splitlines()
+            legacy = [lines[0].replace("step,time,", "step,time,t_over_tstar,")]
+            legacy += [",".join(r.split(",")[:2] + ["0"] + r.split(",")[2:]) for r in lines[1:]]
+            with open(os.path.join(d, "energy.csv"), "w") as f:
+                f.write("\n".join(legacy) + "\n")
+            slagdem("restart", d, "--steps", "10", "--quiet", check=True)
+            head, rows = read_csv(os.path.join(d, "energy.csv"))
+            self.assertEqual(head[:4], ENERGY_COLUMNS)
+            self.assertEqual([int(r[0]) for r in rows], [0, 10, 20, 30, 40])
+            self.assertEqual([len(r) for r in rows], [len(head)] * 5)
+            self.assertEqual(rows[-1][2], "0")
+        finally:
+            shutil.rmtree(tmp)
+
+
 class PhysicalFaults(unittest.TestCase):
     """A run that goes physically wrong stops with exit 3 and a message naming the particle, where it is,
     the step and time, and what to change; never NaN in the outputs."""

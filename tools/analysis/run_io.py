@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-ENERGY_REQUIRED = ("step", "time", "t_over_tstar", "kinetic_energy")
+ENERGY_REQUIRED = ("step", "time", "kinetic_energy")  # t_over_tstar: only with a t* (a swirl body force)
 
 
 def read_csv_columns(path, required=(), text_columns=()):
@@ -48,7 +48,10 @@ def read_summary(run_dir):
 
 def read_energy(run_dir):
     """energy.csv as {column: float array} (step, time, t_over_tstar, kinetic_energy, ...)."""
-    return read_csv_columns(os.path.join(run_dir, "energy.csv"), ENERGY_REQUIRED)
+    e = read_csv_columns(os.path.join(run_dir, "energy.csv"), ENERGY_REQUIRED)
+    if "t_over_tstar" not in e:  # a run without t*: the column is NaN here
+        e["t_over_tstar"] = np.full(e["step"].shape, np.nan)
+    return e
 
 
 def run_name(run_dir, summary=None):

@@ -8,7 +8,7 @@ Inputs in DIR:
                plot_metrics [metric column names], points [{name, dir, values {axis: value},
                k_ref (J), status}]. At most one axis is a replicate axis (the seeds).
   sweep.csv    point, one column per axis, status, then numeric metric columns ("" or nan: none).
-  <dir>/energy.csv of every point: step, time, t_over_tstar, kinetic_energy, ... (by header name).
+  <dir>/energy.csv of every point: step, time, t_over_tstar (runs with a t*), kinetic_energy, ... (by header name).
 Only points with status "finished" are drawn. A point without a readable energy.csv, without a
 positive k_ref or without t* is left out of the K* figures, with a warning on stderr.
 
@@ -165,7 +165,7 @@ def load_curve(d, p):
     t = e["time"] / ts if ts is not None and math.isfinite(ts) and ts > 0 else e["t_over_tstar"]
     k = e["kinetic_energy"] / p["k_ref"]
     if not np.any(t > 0):
-        warn(f"point {p['name']}: energy.csv has no t* (t_over_tstar is 0); skipped in the K* figures")
+        warn(f"point {p['name']}: energy.csv has no t* (no t_over_tstar column: no swirl body force); skipped in the K* figures")
         return None
     stride = max(1, math.ceil(t.size / MAX_SAMPLES))
     keep = np.unique(np.append(np.arange(0, t.size, stride), t.size - 1))  # the last row too

@@ -609,20 +609,34 @@ int analyze_command(const std::string& dir, const FrameChoice& frame, const Opti
   if (!quiet) {
     const Layer& L = r.a.layer;
     const double d = r.a.ctx.diameter;
+    const double n = std::max<double>(1, static_cast<double>(r.a.n));
+    // a value that does not exist (no layer, no impacts) is said so, not printed as nan
+    const auto num = [](double x, std::string_view unit) {
+      return std::isfinite(x) ? fmt::format("{:.3g}{}", x, unit) : std::string("none");
+    };
+    std::string layer;
+    if (!std::isfinite(L.h90))
+      layer = fmt::format("no wall layer (no particle within W = {:.3g} d of the wall)", r.a.ctx.near_wall_width / d);
+    else
+      layer = fmt::format("layer thickness h90 {}, half-peak {}, wall-connected {}; layers {:.2f} / {:.2f} / {:.2f}, peaks {}",
+                          num(L.h90 / d, " d"), num(L.h_half / d, " d"), num(L.h_connected / d, " d"), L.layers_h90,
+                          L.layers_half, L.layers_connected, L.layers_peaks);
     std::cout << fmt::format(
         "slagdem analyze: {} ({}), {} particles, state of step {} ({})\n"
-        "  touching the wall {:.1f} %, in the body-force region {:.1f} %\n"
-        "  layer thickness h90 {:.3g} d, half-peak {:.3g} d, wall-connected {:.3g} d; layers {:.2f} / {:.2f} / {:.2f}, peaks {}\n"
-        "  wall coverage {:.3f}, first-layer void fraction {:.3f}, coordination {:.3f}, clusters {} (largest {})\n"
-        "  impacts {}, mean speed {:.4g} m/s, mean angle {:.3g} deg\n"
+        "  touching the wall {:.1f} %{}\n"
+        "  {}\n"
+        "  wall coverage {:.3f}, first-layer void fraction {}, coordination {:.3f}, clusters {} (largest {})\n"
+        "  {}\n"
         "  equilibrium: {}\n"
         "  wrote {}/analysis.json and CSVs\n",
         r.name, r.dir, r.a.n, r.snap.step, fs::path(r.snap.source).filename().string(),
-        100.0 * static_cast<double>(r.a.touching_wall) / std::max<double>(1, static_cast<double>(r.a.n)),
-        100.0 * static_cast<double>(r.a.in_body_force_region) / std::max<double>(1, static_cast<double>(r.a.n)),
-        L.h90 / d, L.h_half / d, L.h_connected / d, L.layers_h90, L.layers_half, L.layers_connected, L.layers_peaks,
-        L.coverage, L.first_layer_void_fraction, r.a.coordination, r.a.cluster_count, r.a.largest_cluster, r.imp.n,
-        r.imp.speed.mean, r.imp.angle.mean,
+        100.0 * static_cast<double>(r.a.touching_wall) / n,
+        r.a.ctx.swirl ? fmt::format(", in the body-force region {:.1f} %", 100.0 * static_cast<double>(r.a.in_body_force_region) / n)
+                      : std::string(),
+        layer, L.coverage, num(L.first_layer_void_fraction, ""), r.a.coordination, r.a.cluster_count, r.a.largest_cluster,
+        r.imp.n > 0 ? fmt::format("impacts {}, mean speed {:.4g} m/s, mean angle {:.3g} deg", r.imp.n, r.imp.speed.mean,
+                                  r.imp.angle.mean)
+                    : std::string("no wall impacts yet"),
         r.eq.reached ? fmt::format("plateau from t/t* = {:.4g}, K = {:.4g} +- {:.3g} J ({:.3g} of max K){}", r.eq.t_eq, r.eq.mean,
                                    r.eq.std, r.eq.mean / r.eq.k_max, r.eq.at_rest ? ", at rest" : "")
                      : "no plateau: " + r.eq.reason,

@@ -243,7 +243,7 @@ std::string particle_pvd(const std::vector<std::pair<double, std::string>>& fram
   return s;
 }
 
-std::string energy_row(const System& s, double t_star) {
+std::string energy_row(const System& s, double t_star, bool tstar_column_wanted) {
   const Energies e = s.energies();
   if (!std::isfinite(e.total())) {  // never a NaN row: name a particle whose state is not finite
     const Particles& p = s.particles();
@@ -260,9 +260,16 @@ std::string energy_row(const System& s, double t_star) {
         s.step_count(), s.time(), who));
   }
   const ContactCounts cc = s.total_counts();
-  return fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count(), s.time(),
-                     t_star > 0.0 ? s.time() / t_star : 0.0, e.total(), e.translational, e.rotational,
-                     cc.pair_contacts, cc.wall_contacts);
+  const std::string tstar_column =
+      tstar_column_wanted ? fmt::format("{:.17g},", t_star > 0.0 ? s.time() / t_star : 0.0) : std::string();
+  return fmt::format("{},{:.17g},{}{:.17g},{:.17g},{:.17g},{},{}\n", s.step_count(), s.time(), tstar_column, e.total(),
+                     e.translational, e.rotational, cc.pair_contacts, cc.wall_contacts);
+}
+
+std::string energy_header(bool tstar_column) {
+  return fmt::format("step,time,{}kinetic_energy,kinetic_energy_translational,kinetic_energy_rotational,"
+                     "pair_contacts,wall_contacts",
+                     tstar_column ? "t_over_tstar," : "");
 }
 
 }  // namespace slagdem::io

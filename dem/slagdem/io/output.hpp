@@ -63,11 +63,12 @@ void write_particle_vtp(const System& s, const fs::path& path);  // the same, st
 // The ParaView collection file for the frames written so far.
 std::string particle_pvd(const std::vector<std::pair<double, std::string>>& frames);
 
-inline constexpr const char* kEnergyHeader =
-    "step,time,t_over_tstar,kinetic_energy,kinetic_energy_translational,kinetic_energy_rotational,"
-    "pair_contacts,wall_contacts";
+// energy.csv: step,time[,t_over_tstar],kinetic_energy,kinetic_energy_translational,
+// kinetic_energy_rotational,pair_contacts,wall_contacts. The t_over_tstar column is there when the
+// case has a t* (a swirl body force); a run without one (a coupled run) has none.
+std::string energy_header(bool tstar_column);
 // (collective with a domain decomposition: the energies and contacts of every process)
-std::string energy_row(const System& s, double t_star);
+std::string energy_row(const System& s, double t_star, bool tstar_column);
 
 // First wall contact of each particle that touched a wall, in time order:
 // id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall

@@ -141,7 +141,7 @@ void Run::create_folder(const std::string& dir, bool force) {
     locked_ = dir;
   }, true);
   folder_.emplace(dir);
-  at_root([&] { folder_->open_energy(true); });
+  at_root([&] { folder_->open_energy(true, d_.t_star > 0.0); });
   sch_ = io::OutputSchedule{};
   s_->restore_kinetic_peak({0.0, 0.0});
   energy_row_step_ = -1;
@@ -292,7 +292,7 @@ void Run::write_due_outputs(bool last) {
   const bool due = k >= sch_.next_energy;
   if (due || (last && energy_row_step_ != k)) {
     if (due) sch_.next_energy = k + schedule_.energy_every;
-    const std::string row = io::energy_row(s, d_.t_star);  // collective
+    const std::string row = io::energy_row(s, d_.t_star, folder_->tstar_column());  // collective
     at_root([&] { folder_->append_energy(row); });
     energy_row_step_ = k;
   }

@@ -69,10 +69,13 @@ void RunFolder::create(const Case& c, const std::string& out_dir) {
   }
 }
 
-void RunFolder::open_energy(bool fresh) {
+void RunFolder::open_energy(bool fresh, bool tstar_column) {
   energy_.open(dir_ / "energy.csv", fresh ? std::ios::trunc : std::ios::app);
   check_energy();
-  if (fresh) energy_ << io::kEnergyHeader << "\n";
+  if (fresh) {
+    tstar_column_ = tstar_column;
+    energy_ << io::energy_header(tstar_column) << "\n";
+  }
 }
 
 void RunFolder::append_energy(const std::string& row) {
@@ -126,8 +129,10 @@ void RunFolder::rewind(std::int64_t k, bool energy_at_k, bool frame_at_k, const 
     if (eol == std::string::npos) break;  // an unfinished last line (the run was killed while writing it)
     const std::string_view line(text.data() + pos, eol - pos);
     if (lineno == 1) {
-      if (line != io::kEnergyHeader)
-        throw InputError(fmt::format("{}:1: not the header of energy.csv (expected {})", ef.string(), io::kEnergyHeader));
+      if (line != io::energy_header(true) && line != io::energy_header(false))
+        throw InputError(fmt::format("{}:1: not the header of energy.csv (expected {}, with or without t_over_tstar)",
+                                     ef.string(), io::energy_header(true)));
+      tstar_column_ = line == io::energy_header(true);
     } else {
       std::int64_t st = -1;
       const auto [p, ec] = std::from_chars(line.data(), line.data() + line.size(), st);

@@ -31,8 +31,12 @@ class RunFolder {
   explicit RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {}
   const std::filesystem::path& path() const { return dir_; }
 
-  // energy.csv: a new file with its header, or the existing one continued. OutputError.
-  void open_energy(bool fresh);
+  // energy.csv: a new file with its header (with the t_over_tstar column or without), or the
+  // existing one continued (with the columns its header has, see rewind). OutputError.
+  void open_energy(bool fresh, bool tstar_column = true);
+  // Whether the rows carry t_over_tstar (the run has a t*; a folder written before runs without a
+  // t* left this column out has it, with zeros). Known at the root.
+  bool tstar_column() const { return tstar_column_; }
   void append_energy(const std::string& row);
   void flush_energy();
   void close_energy();
@@ -54,13 +58,14 @@ class RunFolder {
   // when they only marked the end of the earlier segment, so that the continued folder is the one
   // of a run that never stopped. Rewrites the frame list and the impacts of the checkpoint
   // (the system `s` as loaded). InputError when energy.csv is missing or not an energy table.
-  void rewind(std::int64_t k, bool energy_at_k, bool frame_at_k, const System& s);
+  void rewind(std::int64_t k, bool energy_at_k, bool frame_at_k, const System& s);  // (reads the header's columns)
   // The frame list from the root (after rewind) on every process of `comm`.
   void share_frames(const parallel::Comm& comm);
 
  private:
   void check_energy() const;
   std::filesystem::path dir_;
+  bool tstar_column_ = true;
   std::ofstream energy_;
   std::vector<std::pair<double, std::string>> frames_;
 };

@@ -70,8 +70,9 @@ std::string summary_json(const System& s, const Case& c, const Derived& d, const
   j["steps"] = s.step_count();
   j["dt"] = c.time.dt;
   j["time"] = s.time();
-  j["t_star"] = d.t_star;
-  j["t_over_tstar"] = d.t_star > 0 ? s.time() / d.t_star : 0.0;
+  // (a run without t* — no swirl body force, as a coupled run's DEM — has null for both)
+  j["t_star"] = d.t_star > 0 ? Json(d.t_star) : Json(nullptr);
+  j["t_over_tstar"] = d.t_star > 0 ? Json(s.time() / d.t_star) : Json(nullptr);
   j["models"] = {{"normal", c.models.normal},
                  {"tangential", c.models.tangential},
                  {"rolling", c.models.rolling},
