@@ -705,8 +705,9 @@ class CrashSafety(unittest.TestCase):
                 slagdem("restart", run, "--quiet", check=True)
                 assert_same_run(self, self.ref, run, f"{sig.name}: ")
 
-    @unittest.skipUnless(os.path.exists("/dev/full"), "needs /dev/full")
     def test_full_disk_while_running(self):
+        # (a failure, not a skip, where there is no /dev/full: the test would otherwise pass unchecked)
+        self.assertTrue(os.path.exists("/dev/full"), "this test needs /dev/full, the device whose writes fail with ENOSPC")
         run = os.path.join(self.tmp, "full")
         slagdem("run", case_path("nsp-nsw"), "--out", run, "--set", "time.steps=2000", *self.args, check=True)
         trap = self.ckpt(run, 3000) + ".tmp"
