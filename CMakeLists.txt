@@ -5,6 +5,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# `cmake --install build --prefix P`: P/bin/slagdem, P/bin/slagdemFoam (with the OpenFOAM part),
+# P/bin/slagdem-foam (OpenFOAM's utilities with their environment), the figure scripts in
+# P/share/slagdem/tools; installed programs keep the library paths they were linked with
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
 
 option(SLAGDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLAGDEM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)

@@ -19,6 +19,10 @@ endif()
 add_executable(slagdem app/main.cpp)
 target_link_libraries(slagdem PRIVATE slagdem_core CLI11::CLI11)
 target_compile_options(slagdem PRIVATE -Wall -Wextra)
+install(TARGETS slagdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the figure scripts of compare and sweep, found by an installed slagdem beside itself (tools_dir)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/analysis/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slagdem/tools/analysis
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 # docs/case-keys.md from the key table (`slagdem keys`); the test cli_case_keys_doc keeps it in step
 add_custom_target(case-keys-doc
   COMMAND ${CMAKE_COMMAND} -DSLAGDEM=$<TARGET_FILE:slagdem> -DDOC=${PROJECT_SOURCE_DIR}/docs/case-keys.md -DUPDATE=ON

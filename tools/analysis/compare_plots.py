@@ -328,7 +328,7 @@ def plot_impacts(runs, out, speed_bins=25, angle_bin=5.0):
         ax.set_ylabel("share of the run's impacts")
         ax.grid(True, alpha=0.35)
     # the legend beside the panels, off the histograms (a spike can stand anywhere)
-    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     save_figure(fig, out, "impacts", 150)
     write_csv(os.path.join(out, "impacts.csv"), ["label", "quantity", "bin_lo", "bin_hi", "count", "fraction"], rows)
 

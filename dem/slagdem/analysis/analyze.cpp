@@ -649,6 +649,12 @@ int analyze_command(const std::string& dir, const FrameChoice& frame, const Opti
 
 std::string tools_dir() {
   if (const char* e = std::getenv("SLAGDEM_TOOLS"); e && *e) return e;
+  {  // an installed slagdem: PREFIX/bin/slagdem and PREFIX/share/slagdem/tools
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "slagdem" / "tools";
+    if (!ec && fs::is_regular_file(installed / "analysis" / "compare_plots.py", ec)) return installed.string();
+  }
 #ifdef SLAGDEM_TOOLS_DIR
   return SLAGDEM_TOOLS_DIR;
 #else
