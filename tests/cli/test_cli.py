@@ -15,6 +15,8 @@ import tempfile
 import time
 import unittest
 
+import numpy as np
+
 SLAGDEM = os.environ.get("SLAGDEM", "build/dem/slagdem")
 SRC = os.environ.get("SLAGDEM_SOURCE", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 PY = "/usr/bin/python3"
@@ -314,6 +316,66 @@ class Restart(unittest.TestCase):
         finally:
             shutil.rmtree(tmp)
 
+
+    def test_frames_carry_forces_and_contacts(self):
+        """Each VTK frame holds every particle's force and contact counts of its step's force
+        evaluation: the counts add up to energy.csv's pair_contacts (each pair twice) and
+        wall_contacts of that step, and a particle with no contact carries the swirl force
+        m w^2 (x - a y, y + a x, 0) inside r' and none outside it; wall.vtp is the cylinder."""
+        import math
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+        tmp = tempfile.mkdtemp(prefix="slagdem-frames-")
+        try:
+            start = os.path.join(tmp, "start.csv")
+            write_wall_state(start)
+            with open(start, "a") as f:  # 24 particles at rest in the body-force region, far apart
+                for k in range(24):
+                    phi = 2 * math.pi * k / 24
+                    f.write(f"{100000 + k},{0.01 * math.cos(phi)!r},{0.01 * math.sin(phi)!r},0.0005,0,0,0,0,0,0,0.0001,particle\n")
+            text = re.sub(r"  count: 6050\n", "", open(case_path("sp-sw")).read()).replace(
+                "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
+                "    type: file\n    path: start.csv\n")
+            case = os.path.join(tmp, "case.yaml")
+            with open(case, "w") as f:
+                f.write(text)
+            run = os.path.join(tmp, "run")
+            slagdem("run", case, "--out", run, "--quiet", "--set", "time.steps=1000", "--set",
+                    "output={energy_every: 100, frame_every_tstar: 0.0025, checkpoint_every_tstar: 0}", check=True)
+            head, rows = read_csv(os.path.join(run, "energy.csv"))
+            energy = {int(r[0]): (int(r[head.index("pair_contacts")]), int(r[head.index("wall_contacts")])) for r in rows}
+            frames = sorted(f for f in os.listdir(os.path.join(run, "particles")) if f.endswith(".vtp"))
+            m = 1100 * 4 / 3 * math.pi * 1e-4 ** 3
+            w2, a, cut = 200.0 ** 2, 2.29, 0.019
+            checked = touching = 0
+            for name in frames:
+                step = int(name[6:-4])
+                if step not in energy:
+                    continue
+                r = vtk.vtkXMLPolyDataReader()
+                r.SetFileName(os.path.join(run, "particles", name))
+                r.Update()
+                pd, pts = r.GetOutput().GetPointData(), vtk_to_numpy(r.GetOutput().GetPoints().GetData())
+                contacts = vtk_to_numpy(pd.GetArray("contacts"))
+                wall = vtk_to_numpy(pd.GetArray("wall_contact"))
+                force = vtk_to_numpy(pd.GetArray("force"))
+                self.assertEqual((int(contacts.sum()), int(wall.sum())), (2 * energy[step][0], energy[step][1]), name)
+                touching += int(contacts.sum()) + int(wall.sum())
+                free = (contacts == 0) & (wall == 0)
+                x, y = pts[free, 0], pts[free, 1]
+                inside = (x * x + y * y < cut * cut)[:, None]
+                want = np.where(inside, m * w2 * np.column_stack([x - a * y, y + a * x, 0 * x]), 0.0)
+                np.testing.assert_allclose(force[free], want, rtol=1e-12, atol=1e-18, err_msg=name)
+                self.assertGreaterEqual(int(inside.sum()), 24, name)
+                checked += 1
+            self.assertGreaterEqual(checked, 3)
+            self.assertGreater(touching, 100, "the frames must hold contacts of both kinds")
+            r = vtk.vtkXMLPolyDataReader()
+            r.SetFileName(os.path.join(run, "wall.vtp"))
+            r.Update()
+            np.testing.assert_allclose(r.GetOutput().GetBounds(), (-0.02, 0.02, -0.02, 0.02, 0.0, 0.001), atol=1e-12)
+        finally:
+            shutil.rmtree(tmp)
 
     def test_energy_columns_without_tstar(self):
         """Without a swirl body force there is no t*: energy.csv has no t_over_tstar column, and a folder

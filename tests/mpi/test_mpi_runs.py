@@ -113,7 +113,7 @@ class Folder:
     def check(test, run, n=N):
         names = set(os.listdir(run))
         test.assertEqual(names, {"case.resolved.yaml", "energy.csv", "final_state.csv", "particles.pvd", "particles",
-                                 "summary.json", "wall_impacts.csv", "checkpoints"}, f"{run}: unexpected files")
+                                 "summary.json", "wall_impacts.csv", "checkpoints", "wall.vtp"}, f"{run}: unexpected files")
         ckpts = os.listdir(os.path.join(run, "checkpoints"))
         test.assertTrue(ckpts and all(re.fullmatch(r"step-\d{12}\.ckpt", c) for c in ckpts), f"one checkpoint set: {ckpts}")
         test.assertLessEqual(len(ckpts), 2)

@@ -29,3 +29,19 @@ endforeach()
 if(SLAGDEM_WITH_MPI)
   set_tests_properties(openfoam_coupled_Parallel PROPERTIES PROCESSORS 2)
 endif()
+
+# tools/plots/paraview_coupled.py, when ParaView's pvpython is installed (Debian: paraview,
+# python3-paraview; not among the CI packages: python3-paraview replaces python3-vtk9)
+find_program(SLAGDEM_PVPYTHON pvpython)
+set(_pv_ok 1)
+if(SLAGDEM_PVPYTHON)
+  execute_process(COMMAND ${SLAGDEM_PVPYTHON} -c "import paraview.simple" RESULT_VARIABLE _pv_ok OUTPUT_QUIET ERROR_QUIET
+                  TIMEOUT 120)
+endif()
+if(SLAGDEM_PVPYTHON AND _pv_ok EQUAL 0)
+  add_test(NAME openfoam_coupled_ParaView COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_coupled.ParaView
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(openfoam_coupled_ParaView PROPERTIES
+    ENVIRONMENT "SLAGDEM_FOAM=$<TARGET_FILE:slagdemFoam>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};SLAGDEM_WORK=${CMAKE_CURRENT_BINARY_DIR}/work;${SLAGDEM_FOAM_ENVIRONMENT};PVPYTHON=${SLAGDEM_PVPYTHON};PYTHONDONTWRITEBYTECODE=1"
+    LABELS openfoam TIMEOUT 600)
+endif()

@@ -498,6 +498,23 @@ class Restart(unittest.TestCase):
         self.assertIn("cannot be continued", p.stdout)
 
 
+class ParaView(unittest.TestCase):
+    """tools/plots/paraview_coupled.py (pvpython) loads a coupled run's gas, particles and wall together
+    (registered when ParaView's pvpython is found)."""
+
+    def test_gas_particles_and_wall(self):
+        d = quick_case("nsp-sw", "paraview")
+        run([os.path.join(d, "Allrun")], d)
+        p = run([os.environ["PVPYTHON"], os.path.join(SOURCE, "tools", "plots", "paraview_coupled.py"), d,
+                 "--state", os.path.join(d, "view.pvsm")], d)
+        self.assertIn("particles: 6050 (contacts, force, id, material, omega, radius, velocity, wall_contact)", p.stdout)
+        self.assertIn("wall: 128 facets, bounds [-0.02, 0.02, -0.02, 0.02, 0.0, 0.001]", p.stdout)
+        cells = int(re.search(r"gas: (\d+) cells", p.stdout).group(1))
+        with open(os.path.join(d, "constant", "polyMesh", "owner")) as f:
+            self.assertIn(f"nCells:{cells} ", f.read(2000).replace("  ", " "))
+        self.assertTrue(os.path.getsize(os.path.join(d, "view.pvsm")) > 1000)
+
+
 class VoidFraction(unittest.TestCase):
     """sum (1 - alpha) V over the fvMesh = the particles' volume, to 1e-10."""
 

@@ -171,6 +171,15 @@ Snapshot read_vtp(const std::string& path) {
     return nullptr;
   };
 
+  // every declared array is whole (also those not read here: a file cut short anywhere is refused)
+  for (const ArrayInfo& a : arrays) {
+    const std::size_t at = base + a.offset;
+    if (at + header_bytes > text.size()) throw fail(fmt::format("DataArray '{}': offset {} beyond the end of the file", a.name, a.offset));
+    std::uint64_t bytes = 0;
+    if (header_bytes == 8) std::memcpy(&bytes, text.data() + at, 8);
+    else { std::uint32_t b32; std::memcpy(&b32, text.data() + at, 4); bytes = b32; }
+    if (at + header_bytes + bytes > text.size()) throw fail(fmt::format("DataArray '{}' is truncated", a.name));
+  }
   const ArrayInfo* pts = find("Points", "");
   if (!pts) throw fail("no Points array");
   const ArrayInfo* ids = find("PointData", "id");

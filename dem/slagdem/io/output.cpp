@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <unordered_map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -144,6 +145,69 @@ void put_particle_csv(const System& s, Sink& out) {
   out.write(b.data(), b.size());
 }
 
+// Per particle (storage order): the pairs it is in contact with, by the force loop's own test
+// (centre distance < r_i + r_j, z as the minimum image on a periodic slice), and whether it touches
+// a wall (centre closer to the cylinder or a plane wall than its radius). A frame is written after
+// the force evaluation of its step, at the same positions: the counts are that evaluation's
+// contacts (their sums are energy.csv's pair_contacts, twice, and wall_contacts).
+struct ParticleContacts {
+  std::vector<std::int32_t> pairs;
+  std::vector<std::uint8_t> wall;
+};
+ParticleContacts particle_contacts(const System& s) {
+  const Particles& p = s.particles();
+  const Geometry& g = s.geometry();
+  const std::size_t n = p.size();
+  ParticleContacts out{std::vector<std::int32_t>(n, 0), std::vector<std::uint8_t>(n, 0)};
+  if (n == 0) return out;
+  double rmax = 0.0;
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  const double h = 2.0 * rmax;  // a cell edge no pair in contact spans more than once
+  const auto cells = [&](double extent) { return std::max<std::int64_t>(1, static_cast<std::int64_t>(extent / h)); };
+  const std::int64_t nx = cells(2.0 * g.cylinder_radius) + 2, nz = cells(g.lz());
+  const double hx = 2.0 * g.cylinder_radius / static_cast<double>(nx - 2), hz = g.lz() / static_cast<double>(nz);
+  const auto cx = [&](double x) { return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x + g.cylinder_radius) / hx)) + 1, 0, nx - 1); };
+  const auto cz = [&](double z) {
+    const auto k = static_cast<std::int64_t>(std::floor((z - g.z_min) / hz));
+    return g.periodic_z ? ((k % nz) + nz) % nz : std::clamp<std::int64_t>(k, 0, nz - 1);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  const auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return (k * nx + j) * nx + i; };
+  for (std::uint32_t i = 0; i < n; ++i) grid[key(cx(p.x[i].x()), cx(p.x[i].y()), cz(p.x[i].z()))].push_back(i);
+  std::vector<std::int64_t> near;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::int64_t a = cx(p.x[i].x()), b = cx(p.x[i].y()), c = cz(p.x[i].z());
+    near.clear();
+    for (std::int64_t dk = -1; dk <= 1; ++dk) {
+      std::int64_t k = c + dk;
+      if (g.periodic_z) k = ((k % nz) + nz) % nz;
+      else if (k < 0 || k >= nz) continue;
+      for (std::int64_t dj = -1; dj <= 1; ++dj)
+        for (std::int64_t di = -1; di <= 1; ++di)
+          if (a + di >= 0 && a + di < nx && b + dj >= 0 && b + dj < nx) near.push_back(key(a + di, b + dj, k));
+    }
+    std::sort(near.begin(), near.end());  // (a slice fewer than 3 cells high meets a cell twice)
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    for (const std::int64_t cell : near) {
+      const auto it = grid.find(cell);
+      if (it == grid.end()) continue;
+      for (const std::uint32_t j : it->second) {
+        if (j <= i) continue;
+        Vec3 d = p.x[i] - p.x[j];
+        d.z() = g.wrap_dz(d.z());
+        const double rsum = p.radius[i] + p.radius[j];
+        if (d.squaredNorm() < rsum * rsum) ++out.pairs[i], ++out.pairs[j];
+      }
+    }
+    const Vec3& x = p.x[i];
+    const double r = p.radius[i];
+    bool touching = g.cylinder_radius - std::sqrt(x.x() * x.x() + x.y() * x.y()) < r;
+    if (!g.periodic_z) touching = touching || x.z() - g.z_min < r || g.z_max - x.z() < r;
+    out.wall[i] = touching ? 1 : 0;
+  }
+  return out;
+}
+
 // VTK XML PolyData with appended raw binary data: every array in id order, streamed in chunks.
 template <class Sink>
 void put_particle_vtp(const System& s, Sink& out) {
@@ -164,10 +228,15 @@ void put_particle_vtp(const System& s, Sink& out) {
       {R"(<DataArray type="Int32" Name="material")", 4},
       {R"(<DataArray type="Float64" Name="velocity" NumberOfComponents="3")", 24},
       {R"(<DataArray type="Float64" Name="omega" NumberOfComponents="3")", 24},
+      {R"(<DataArray type="Float64" Name="force" NumberOfComponents="3")", 24},
+      {R"(<DataArray type="Int32" Name="contacts")", 4},
+      {R"(<DataArray type="UInt8" Name="wall_contact")", 1},
   };
-  std::string xml[8];
+  constexpr int kArrays = sizeof arrays / sizeof arrays[0];
+  const ParticleContacts touch = particle_contacts(s);
+  std::string xml[kArrays];
   std::uint64_t offset = 0;
-  for (int a = 0; a < 8; ++a) {
+  for (int a = 0; a < kArrays; ++a) {
     xml[a] = fmt::format("{} format=\"appended\" offset=\"{}\"/>\n", arrays[a].xml, offset);
     offset += sizeof(std::uint64_t) + n * arrays[a].bytes;
   }
@@ -175,9 +244,9 @@ void put_particle_vtp(const System& s, Sink& out) {
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
       "<PolyData>\n<Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
-      "NumberOfPolys=\"0\">\n<PointData Scalars=\"radius\">\n{1}{2}{3}{4}{5}</PointData>\n<Points>\n{6}</Points>\n"
+      "NumberOfPolys=\"0\">\n<PointData Scalars=\"radius\">\n{1}{2}{3}{4}{5}{9}{10}{11}</PointData>\n<Points>\n{6}</Points>\n"
       "<Verts>\n{7}{8}</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_",
-      n, xml[3], xml[4], xml[5], xml[6], xml[7], xml[0], xml[1], xml[2]);
+      n, xml[3], xml[4], xml[5], xml[6], xml[7], xml[0], xml[1], xml[2], xml[8], xml[9], xml[10]);
   out.write(head.data(), head.size());
   std::vector<char> chunk;
   chunk.reserve(1u << 16);
@@ -189,7 +258,7 @@ void put_particle_vtp(const System& s, Sink& out) {
       chunk.clear();
     }
   };
-  for (int a = 0; a < 8; ++a) {
+  for (int a = 0; a < kArrays; ++a) {
     put(static_cast<std::uint64_t>(n * arrays[a].bytes));
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = order[k];
@@ -201,7 +270,10 @@ void put_particle_vtp(const System& s, Sink& out) {
         case 4: put(p.radius[i]); break;
         case 5: put(static_cast<std::int32_t>(p.material[i])); break;
         case 6: for (int d = 0; d < 3; ++d) put(p.v[i][d]); break;
-        default: for (int d = 0; d < 3; ++d) put(p.omega[i][d]); break;
+        case 7: for (int d = 0; d < 3; ++d) put(p.omega[i][d]); break;
+        case 8: for (int d = 0; d < 3; ++d) put(p.f[i][d]); break;
+        case 9: put(touch.pairs[i]); break;
+        default: put(touch.wall[i]); break;
       }
     }
   }
@@ -233,6 +305,44 @@ void write_particle_vtp(const System& s, const fs::path& path) {
   AtomicFile f(path);
   put_particle_vtp(s, f);
   f.commit();
+}
+
+std::string wall_vtp(const Geometry& g) {
+  constexpr int kFacets = 128;
+  fmt::memory_buffer points, conn, offsets;
+  int np = 0, npolys = 0, nconn = 0;
+  const auto point = [&](double x, double y, double z) {
+    fmt::format_to(std::back_inserter(points), "{:.9g} {:.9g} {:.9g}\n", x, y, z);
+    return np++;
+  };
+  const auto poly = [&](const std::vector<int>& ids) {
+    for (const int id : ids) fmt::format_to(std::back_inserter(conn), "{} ", id);
+    nconn += static_cast<int>(ids.size());
+    fmt::format_to(std::back_inserter(offsets), "{} ", nconn);
+    ++npolys;
+  };
+  std::vector<int> bottom, top;
+  for (int k = 0; k < kFacets; ++k) {
+    const double a = 2.0 * pi * k / kFacets;
+    bottom.push_back(point(g.cylinder_radius * std::cos(a), g.cylinder_radius * std::sin(a), g.z_min));
+    top.push_back(point(g.cylinder_radius * std::cos(a), g.cylinder_radius * std::sin(a), g.z_max));
+  }
+  for (int k = 0; k < kFacets; ++k) {
+    const int l = (k + 1) % kFacets;
+    poly({bottom[k], bottom[l], top[l], top[k]});
+  }
+  if (!g.periodic_z) {
+    poly(bottom);
+    poly(std::vector<int>(top.rbegin(), top.rend()));
+  }
+  return fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n"
+      "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n{}</DataArray>\n</Points>\n"
+      "<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n{}\n</DataArray>\n"
+      "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n{}\n</DataArray>\n</Polys>\n"
+      "</Piece>\n</PolyData>\n</VTKFile>\n",
+      np, npolys, fmt::to_string(points), fmt::to_string(conn), fmt::to_string(offsets));
 }
 
 std::string particle_pvd(const std::vector<std::pair<double, std::string>>& frames) {

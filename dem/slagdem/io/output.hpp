@@ -60,6 +60,11 @@ void write_particle_csv(const System& s, const fs::path& path);  // the same, st
 std::string particle_vtp(const System& s);
 void write_particle_vtp(const System& s, const fs::path& path);  // the same, streamed to a file
 
+// The walls as a VTK XML PolyData surface (ASCII, m): the cylinder from z_min to z_max in 128
+// facets, and with z_boundary walls the two plane walls as discs. Written once into a run folder
+// (wall.vtp), to be shown with the particles.
+std::string wall_vtp(const Geometry& g);
+
 // The ParaView collection file for the frames written so far.
 std::string particle_pvd(const std::vector<std::pair<double, std::string>>& frames);
 

@@ -56,6 +56,7 @@ void RunFolder::create(const Case& c, const std::string& out_dir) {
   }
   try {
     io::write_file_atomic(staging / "case.resolved.yaml", io::write_case_yaml(c));
+    io::write_file_atomic(staging / "wall.vtp", io::wall_vtp(Geometry::of(c.domain)));
   } catch (const std::exception& e) {
     fs::remove_all(staging, ec);
     throw InputError(fmt::format("--out {}: cannot write the output folder: {}", out_dir, e.what()));
