@@ -15,6 +15,7 @@
 #include "foamCellMesh.H"
 #include "foamExchange.H"
 #include "demCoupling.H"
+#include "couplingLog.H"
 
 #include <chrono>
 #include <memory>
@@ -96,6 +97,17 @@ int main(int argc, char *argv[])
 
     Info<< "\nStarting time loop\n" << endl;
     const auto wall0 = std::chrono::steady_clock::now();
+    // coupling.csv in the case folder and the progress line (DEM step of the run's last one)
+    std::unique_ptr<Foam::slagdem::CouplingLog> couplingLog;
+    if (couplingLoop.valid())
+    {
+        const label interval = coupling.couplingInterval();
+        const double gasDt = runTime.deltaTValue();
+        const std::int64_t endStep =
+            std::int64_t(std::llround(runTime.endTime().value()/gasDt))*std::int64_t(interval);
+        couplingLog.reset(new Foam::slagdem::CouplingLog(runTime.globalPath()/"coupling.csv",
+                                                         dem->step_count(), endStep, Pstream::master()));
+    }
 
     while (runTime.run())
     {
@@ -119,23 +131,26 @@ int main(int argc, char *argv[])
             }
             // what the particles received (the DEM's kicks as applied) and what the gas received
             // (from its fields, with the velocity it solved for)
+            // (written to coupling.csv at full precision; the log gets a short line every few seconds)
             const std::array<double, 3> Pa = dem->external_impulse();
-            const vector P(Pa[0], Pa[1], Pa[2]);
-            Info<< "Coupling: DEM step " << dem->step_count() << ", particles received " << P
-                << " kg m/s";
-            if (couplingLoop->settings().two_way)
+            Foam::slagdem::CouplingLog::Row row;
+            row.step = dem->step_count();
+            row.time = runTime.value();
+            for (int d = 0; d < 3; ++d) row.P[d] = Pa[d];
+            row.twoWay = couplingLoop->settings().two_way;
+            if (row.twoWay)
             {
                 const vector G =
                     Foam::slagdem::exchangeMomentum(Ksl, Us, U, runTime.deltaTValue());
-                const scalar solid = Foam::slagdem::solidVolume(alpha);
-                Info<< ", gas received " << G << " kg m/s, |P + G|/|G| "
-                    << (mag(G) > 0 ? mag(P + G)/mag(G) : scalar(0))
-                    << "; solid volume " << solid << " m^3 (particles " << particleVolume
-                    << ", relative difference " << (solid - particleVolume)/particleVolume
-                    << "), min alpha " << gMin(alpha.primitiveField());
+                for (int d = 0; d < 3; ++d) row.G[d] = G[d];
+                row.solidVolume = Foam::slagdem::solidVolume(alpha);
+                row.minAlpha = gMin(alpha.primitiveField());
             }
-            Info<< "; DEM kinetic energy " << dem->kinetic_energy() << " J, wall impacts "
-                << label(dem->wall_impacts()) << nl;
+            row.particleVolume = particleVolume;
+            row.kineticEnergy = dem->kinetic_energy();
+            row.wallImpacts = dem->wall_impacts();
+            const std::string progress = couplingLog->interval(row);
+            if (!progress.empty()) Info<< progress.c_str() << nl;
         }
         else
         {

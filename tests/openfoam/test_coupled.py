@@ -42,8 +42,8 @@ WORK = os.path.join(os.environ.get("SLAGDEM_WORK", "/tmp/slagdemFoam-tests"), "c
 QUICK = make_coupled_cases.VARIANTS["quick"]
 DT_GAS = QUICK["interval"] * make_coupled_cases.DEM_DT
 END_TIME = f"{QUICK['intervals'] * DT_GAS:g}"
-BALANCE = re.compile(r"^Coupling: DEM step (\d+), particles received \(([^)]*)\) kg m/s, "
-                     r"gas received \(([^)]*)\) kg m/s")
+PROGRESS = re.compile(r"^Coupling: DEM step (\d+) of (\d+) \(([\d.]+) %\), t = \S+ s, \|P \+ G\|/\|G\| \S+, "
+                      r"min alpha \S+, K \S+ J, impacts \d+; .* elapsed, (done|.* left)$")
 
 
 MPIRUN = os.environ.get("MPIRUN", "mpirun --oversubscribe")  # Allrun -np uses $MPIRUN
@@ -67,7 +67,7 @@ def case_files_only(folder, names):
         return {n for n in names if n.startswith("decomposeParDict.np")}
     if not os.path.isfile(os.path.join(folder, "Allrun")):
         return set()
-    return {n for n in names if n == "dem" or n.startswith(("log.", "processor"))
+    return {n for n in names if n in ("dem", "coupling.csv", "case.foam", "VTK") or n.startswith(("log.", "processor"))
             or (n != "0" and re.fullmatch(r"[0-9.e+-]+", n))}
 
 
@@ -101,9 +101,12 @@ def norm(a):
 
 
 def balance_lines(d):
-    with open(os.path.join(d, "log.slagdemFoam")) as f:
-        return [(int(m.group(1)), vec(m.group(2)), vec(m.group(3)))
-                for m in (BALANCE.match(l) for l in f) if m]
+    """(DEM step, momentum the particles received, momentum the gas received) of every coupling
+    interval, from the case's coupling.csv (full precision)."""
+    with open(os.path.join(d, "coupling.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    return [(int(r["step"]), [float(r[f"particles_p{c}"]) for c in "xyz"], [float(r[f"gas_p{c}"]) for c in "xyz"])
+            for r in rows]
 
 
 def cell_volumes(d, time):
@@ -147,6 +150,17 @@ class Quick(unittest.TestCase):
         lz = sum(float(r["x"]) * float(r["vy"]) - float(r["y"]) * float(r["vx"]) for r in rows)
         self.assertGreater(lz, 0.0)
 
+        # the log: short progress lines (the first and the last interval at least), never the
+        # 17-digit vectors; the last one at 100 %
+        with open(os.path.join(d, "log.slagdemFoam")) as f:
+            log = f.read().splitlines()
+        progress = [PROGRESS.match(l) for l in log if l.startswith("Coupling: DEM step")]
+        self.assertTrue(progress and all(progress), "every 'Coupling: DEM step' line is a progress line")
+        self.assertLessEqual(max(len(l) for l in log if l.startswith("Coupling: DEM step")), 200)
+        self.assertEqual(int(progress[0].group(1)), QUICK["interval"])
+        last = progress[-1]
+        self.assertEqual((int(last.group(1)), int(last.group(2)), last.group(3), last.group(4)),
+                         (steps, steps, "100.0", "done"))
         # momentum over every interval: what the particles received = - what the gas received
         lines = balance_lines(d)
         self.assertEqual([s for s, _, _ in lines], [QUICK["interval"] * (k + 1) for k in range(QUICK["intervals"])])

@@ -107,7 +107,7 @@ ALLCLEAN = """#!/bin/sh
 # Removes everything Allrun wrote (the mesh, the time folders, the DEM run folder, the logs).
 cd "$(dirname "$0")" || exit 1
 for d in [0-9]*; do [ "$d" = 0 ] || rm -rf "$d"; done
-rm -rf constant/polyMesh dem log.* processor* system/decomposeParDict.np*
+rm -rf constant/polyMesh dem log.* coupling.csv processor* system/decomposeParDict.np* case.foam VTK
 """
 
 
