@@ -2,7 +2,10 @@
 # Drag against body force: runs the four coupled slice cases (cases/coupled/<regime>/slice: the
 # swirling gas of slagdemFoam drives the particles) and compares their wall layers with the
 # body-force slice runs of the main job (tools/main_job.sh, which must have run first).
-#   tools/coupled_job.sh
+#   tools/coupled_job.sh [--end-time T]
+#     --end-time T   a shortened job: every coupled run to T seconds of gas time (the slices' own end
+#                    is 0.09 s) in runs/coupled-T<T>/, its report in runs/coupled-T<T>/report/
+#                    (results/ is only written by the full job)
 # Runs go to runs/coupled/<regime>/ (a copy of the committed case, its DEM run folder dem/), the
 # report, figures and their CSVs to results/drag-vs-body-force/. Run it again after an
 # interruption: finished runs are kept, stopped ones continue from their last gas write time, and
@@ -10,7 +13,19 @@
 # runs/coupled/ to start over after any other change of a case.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -eq 0 ] || { echo "usage: tools/coupled_job.sh" >&2; exit 2; }
+END=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --end-time) END="${2:-}"; shift 2 || true ;;
+    *) echo "usage: tools/coupled_job.sh [--end-time T]" >&2; exit 2 ;;
+  esac
+done
+if [ -n "$END" ] && ! awk -v t="$END" 'BEGIN { exit !(t + 0 > 0 && t == t + 0) }'; then
+  echo "coupled_job: --end-time needs a time > 0 in s, got '$END'" >&2; exit 2
+fi
+RUNS=runs/coupled
+REPORT=results/drag-vs-body-force
+[ -n "$END" ] && RUNS=runs/coupled-T$END && REPORT=$RUNS/report
 REGIMES=(nsp-nsw nsp-sw sp-nsw sp-sw)
 for r in "${REGIMES[@]}"; do
   if [ ! -f "runs/body-force/$r-slice/summary.json" ]; then
@@ -26,32 +41,58 @@ SLAGDEM_FOAM=$PWD/build/solver/slagdemFoam
 : "${WM_PROJECT_DIR:=/usr/share/openfoam}"
 : "${FOAM_ETC:=$WM_PROJECT_DIR/etc}"
 export WM_PROJECT_DIR FOAM_ETC SLAGDEM_FOAM
-mkdir -p runs/coupled results
+mkdir -p "$RUNS" "$REPORT"
+export RUNS END
 
-# the committed case's endTime, as the name of its time folder
-end_time() { awk '$1 == "endTime" { sub(";", "", $2); print $2 }' "cases/coupled/$1/slice/system/controlDict"; }
-# a run that reached the committed case's endTime
-finished() { [ -f "runs/coupled/$1/dem/summary.json" ] && [ -d "runs/coupled/$1/$(end_time "$1")" ]; }
-export -f end_time finished
+# the run's endTime (the committed case's, or --end-time), as the name of its time folder
+end_time() {
+  if [ -n "$END" ]; then echo "$END"
+  else awk '$1 == "endTime" { sub(";", "", $2); print $2 }' "cases/coupled/$1/slice/system/controlDict"; fi
+}
+# the run's controlDict (to $2, the run starting at its time $3): the committed one; with --end-time
+# its endTime, and a write time at that end when the rest of the run is shorter than the write
+# interval (OpenFOAM counts write times from the start time): the state it is kept or continued by
+control_dict() {
+  local c=cases/coupled/$1/slice/system/controlDict
+  if [ -z "$END" ]; then cp "$c" "$2"; return; fi
+  local wi
+  wi=$(awk '$1 == "writeInterval" { sub(";", "", $2); print $2 }' "$c")
+  awk -v e="$END" -v s="${3:-0}" -v w="$wi" '
+    $1 == "endTime" { print "endTime         " e ";"; next }
+    $1 == "writeInterval" && e - s < w + 0 { printf "writeInterval   %.12g;\n", e - s; next }
+    { print }' "$c" > "$2"
+}
+# the latest time folder of a run (0 for a new one)
+latest_time() { ls -d "$1"/[0-9]* 2>/dev/null | xargs -n1 basename | sort -g | tail -1; }
+# a run that reached its endTime
+finished() { [ -f "$RUNS/$1/dem/summary.json" ] && [ -d "$RUNS/$1/$(end_time "$1")" ]; }
+export -f end_time control_dict latest_time finished
 
 run_one() {
-  local r=$1 dir=runs/coupled/$1 case=cases/coupled/$1/slice end
+  local r=$1 dir=$RUNS/$1 case=cases/coupled/$1/slice end
   end=$(end_time "$r")
   if finished "$r"; then
     echo "coupled_job: $r: finished earlier, kept ($dir)"
+    return 0
   elif [ -d "$dir/dem/checkpoints" ] && ls "$dir"/dem/checkpoints/*.ckpt >/dev/null 2>&1; then
-    # a stopped run, or one that ended before the committed case's endTime: on to that time
-    cp "$case/system/controlDict" "$dir/system/controlDict"
+    # a stopped run, or one that ended before its endTime: on to that time
+    control_dict "$r" "$dir/system/controlDict" "$(latest_time "$dir")"
     cp "$case/dem.yaml" "$dir/dem.yaml"
-    echo "coupled_job: $r: continuing from its last gas write time to t = $end s"
-    (cd "$dir" && "$SLAGDEM_FOAM" >> log.slagdemFoam 2>&1) || { echo "coupled_job: $r failed: see $dir/log.slagdemFoam"; tail -5 "$dir/log.slagdemFoam"; return 1; }
+    echo "coupled_job: $r: continuing from its last gas write time to t = $end s (log: $dir/log.slagdemFoam)"
   else
     rm -rf "$dir"
-    cp -r "cases/coupled/$r/slice" "$dir"
+    cp -r "$case" "$dir"
     "$dir/Allclean"  # (outputs of a run of the case in the source tree are not copied on)
-    echo "coupled_job: $r: running $dir (log: $dir/log.slagdemFoam)"
-    "$dir/Allrun"
+    control_dict "$r" "$dir/system/controlDict" 0
+    echo "coupled_job: $r: running $dir to t = $end s (log: $dir/log.slagdemFoam)"
+    (cd "$dir" && blockMesh > log.blockMesh 2>&1) || { echo "coupled_job: $r: blockMesh failed: see $dir/log.blockMesh"; return 1; }
   fi
+  # the solver's progress lines on the terminal, everything in the log
+  local rc
+  (cd "$dir" && "$SLAGDEM_FOAM" 2>&1; echo $? > .status) | tee -a "$dir/log.slagdemFoam" \
+    | { grep --line-buffered '^Coupling: DEM step' || true; }
+  rc=$(cat "$dir/.status"); rm -f "$dir/.status"
+  [ "$rc" = 0 ] || { echo "coupled_job: $r failed: see $dir/log.slagdemFoam"; tail -5 "$dir/log.slagdemFoam"; return 1; }
 }
 export -f run_one
 start=$(date +%s)
@@ -62,11 +103,11 @@ echo "coupled_job: the four coupled runs took $(( $(date +%s) - start )) s"
 dirs=(); labels=()
 for r in "${REGIMES[@]}"; do dirs+=("runs/body-force/$r-slice"); labels+=("${r^^} body force"); done
 for r in "${REGIMES[@]}"; do
-  if finished "$r"; then dirs+=("runs/coupled/$r/dem"); labels+=("${r^^} drag")
-  else echo "coupled_job: $r did not finish (see runs/coupled/$r); left out of the figures" >&2; status=1; fi
+  if finished "$r"; then dirs+=("$RUNS/$r/dem"); labels+=("${r^^} drag")
+  else echo "coupled_job: $r did not finish (see $RUNS/$r); left out of the figures" >&2; status=1; fi
 done
-"$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out results/drag-vs-body-force
+"$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out "$REPORT"
 /usr/bin/python3 tools/openfoam/impact_distributions.py $(for k in "${!dirs[@]}"; do printf '%s=%s ' "${labels[$k]// /_}" "${dirs[$k]}"; done) \
-  > results/drag-vs-body-force/first_impacts.md
-echo "coupled_job: report in results/drag-vs-body-force/report.md (first-impact distributions: first_impacts.md)"
+  > "$REPORT/first_impacts.md"
+echo "coupled_job: report in $REPORT/report.md (first-impact distributions: first_impacts.md)"
 exit $status

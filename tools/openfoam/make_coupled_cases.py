@@ -78,11 +78,19 @@ command -v "$SOLVER" > /dev/null 2>&1 || {
     exit 2
 }
 # a stopped case continues: its solver log grows instead of being replaced
-LOG=">"
-[ -d dem ] && LOG=">>" && echo "Allrun: continuing $(pwd) from its latest time"
+APPEND=0
+[ -d dem ] && APPEND=1 && echo "Allrun: continuing $(pwd) from its latest time"
+# runs the solver into log.slagdemFoam and shows its progress lines (Coupling: DEM step ...) here
+run_logged() {
+    { "$@" 2>&1; echo $? > .allrun.status; } \\
+        | if [ "$APPEND" -eq 1 ]; then tee -a log.slagdemFoam; else tee log.slagdemFoam; fi \\
+        | { grep --line-buffered '^Coupling: DEM step' || true; }
+    read -r rc < .allrun.status; rm -f .allrun.status
+    return "$rc"
+}
 blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed: see log.blockMesh"; exit 1; }
 if [ "$NP" -eq 1 ]; then
-    eval "\\"\\$SOLVER\\" $LOG log.slagdemFoam 2>&1" || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
+    run_logged "$SOLVER" || { echo "slagdemFoam failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
 else
     DICT=system/decomposeParDict
     if [ "$NP" -ne 2 ]; then  # the committed dictionary is for 2
@@ -96,7 +104,7 @@ else
         MPIRUN="mpirun --oversubscribe"
         [ "$(id -u)" -eq 0 ] && MPIRUN="$MPIRUN --allow-run-as-root"
     fi
-    eval "$MPIRUN -np \\"\\$NP\\" \\"\\$SOLVER\\" -parallel -decomposeParDict \\"\\$DICT\\" $LOG log.slagdemFoam 2>&1" \\
+    run_logged $MPIRUN -np "$NP" "$SOLVER" -parallel -decomposeParDict "$DICT" \\
         || { echo "slagdemFoam -parallel failed: see log.slagdemFoam"; tail -20 log.slagdemFoam; exit 1; }
     reconstructPar > log.reconstructPar 2>&1 || { echo "reconstructPar failed: see log.reconstructPar"; exit 1; }
 fi
