@@ -512,6 +512,96 @@ class Restart(unittest.TestCase):
         self.assertIn("cannot be continued", p.stdout)
 
 
+def write_axial_state(path, n=1500, seed=11):
+    """n particles of radius 1e-4 m inside rho < 12 mm of the 1 mm periodic slice, apart from each
+    other, all moving along the axis at 0.5 m/s."""
+    rng = random.Random(seed)
+    pts = []
+    while len(pts) < n:
+        rho, phi, z = 0.012 * math.sqrt(rng.random()), rng.uniform(0, 2 * math.pi), rng.uniform(0, 0.001)
+        p = (rho * math.cos(phi), rho * math.sin(phi), z)
+        if all((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + min(abs(p[2] - q[2]), 0.001 - abs(p[2] - q[2])) ** 2 > 4.4e-8
+               for q in pts):
+            pts.append(p)
+    with open(path, "w") as f:
+        f.write("id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n")
+        for k, p in enumerate(pts):
+            f.write(f"{k + 1},{p[0]!r},{p[1]!r},{p[2]!r},0,0,0.5,0,0,0,0.0001,particle\n")
+
+
+class MomentumConservation(unittest.TestCase):
+    """An independent momentum test. A closed system: the periodic slice with a slip wall for the gas
+    and frictionless particle-wall contacts, no swirl drive, laminar gas, the linear solvers converged
+    to round-off. Its only axial force is the exchange between gas and particles (the wall pushes
+    radially, the pressure's axial force cancels over the periodic faces). The particles start moving
+    along the axis through gas at rest. The total axial momentum, the gas's from its own written fields
+    (rho_g sum alpha U_z V over the cells) and the particles' from their own state (sum m v_z of the
+    DEM frames), is compared at every gas write time with the start: what the gas gained must be what
+    the particles lost, to 1e-6 of it (a dropped exchange term in the gas equation gives 1, a flipped
+    one 2)."""
+
+    def test_axial_momentum_of_gas_and_particles(self):
+        def edit(d):
+            for path, old, new in (
+                    ("0/U", "type noSlip;", "type slip;"),
+                    ("constant/turbulenceProperties", "simulationType  RAS;", "simulationType  laminar;")):
+                with open(os.path.join(d, path)) as f:
+                    text = f.read()
+                assert old in text, (path, old)
+                with open(os.path.join(d, path), "w") as f:
+                    f.write(text.replace(old, new))
+            with open(os.path.join(d, "constant", "couplingProperties")) as f:
+                text = f.read()
+            text = re.sub(r"swirl\s*\{[^}]*\}", "swirl\n{\n    type none;\n}", text)
+            with open(os.path.join(d, "constant", "couplingProperties"), "w") as f:
+                f.write(text)
+            write_axial_state(os.path.join(d, "start.csv"))
+            with open(os.path.join(d, "dem.yaml")) as f:
+                text = f.read()
+            text = text.replace("friction: 5000.0, rolling_friction: 5000.0", "friction: 0.0, rolling_friction: 0.0")
+            text = re.sub(r"  count: 6050\n", "", text)
+            text = re.sub(r"  insertion:\n    type: random_cylinder\n.*\n.*\n", "  insertion: {type: file, path: start.csv}\n", text)
+            with open(os.path.join(d, "dem.yaml"), "w") as f:
+                f.write(text)
+            tighten_solvers(d)
+            set_control(d, endTime="2e-05", writeInterval="5e-06")
+
+        d = quick_case("nsp-nsw", "momentum", edit)
+        run([os.path.join(d, "Allrun")], d)
+        rho_g = 5.0  # constant/transportProperties
+        with open(os.path.join(d, "constant", "transportProperties")) as f:
+            self.assertRegex(f.read(), r"rho\s+5;")
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+
+        def particles(step):
+            r = vtk.vtkXMLPolyDataReader()
+            r.SetFileName(os.path.join(d, "dem", "particles", f"frame-{step:012d}.vtp"))
+            r.Update()
+            pd = r.GetOutput().GetPointData()
+            v, rad = vtk_to_numpy(pd.GetArray("velocity")), vtk_to_numpy(pd.GetArray("radius"))
+            return float(sum(1100.0 * 4.0 / 3.0 * math.pi * rr ** 3 * vz for rr, vz in zip(rad, v[:, 2])))
+
+        def gas(time):
+            V = cell_volumes(d, time)
+            n = len(V)
+            U = foam_fields.read_internal(os.path.join(d, time, "U"), n)
+            alpha = foam_fields.read_internal(os.path.join(d, time, "alpha.gas"), n)
+            return rho_g * sum(a * u[2] * v for a, u, v in zip(alpha, U, V))
+
+        with open(os.path.join(d, "start.csv")) as f:  # the start (coupled runs write no frame at step 0)
+            p0 = float(sum(1100.0 * 4.0 / 3.0 * math.pi * float(r["radius"]) ** 3 * float(r["vz"]) for r in csv.DictReader(f)))
+        worst = 0.0
+        for k, time in enumerate(("5e-06", "1e-05", "1.5e-05", "2e-05"), 1):
+            pp, pg = particles(500 * k), gas(time)
+            lost = p0 - pp
+            self.assertGreater(lost, 0.0, time)
+            ratio = abs(pg - lost) / lost
+            print(f"t = {time} s: particles lost {lost:.6e}, gas gained {pg:.6e} kg m/s, |total - start| / lost {ratio:.2e}")
+            worst = max(worst, ratio)
+        self.assertLess(worst, 1e-6)
+
+
 class ParaView(unittest.TestCase):
     """tools/plots/paraview_coupled.py (pvpython) loads a coupled run's gas, particles and wall together
     (registered when ParaView's pvpython is found)."""
