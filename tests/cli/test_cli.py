@@ -48,6 +48,14 @@ def read_csv(path):
 BASE_CASE = open(case_path("nsp-nsw")).read()
 
 
+def small_run(tmp):
+    """A finished 20-step run of 50 particles of the NSP-NSW slice in tmp/r."""
+    d = os.path.join(tmp, "r")
+    slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20",
+            "--set", "particles.count=50", check=True)
+    return d
+
+
 class BadInput(unittest.TestCase):
     """Every malformed input gives exit 2, a message naming file, line and key, and writes nothing."""
 
@@ -277,9 +285,7 @@ class Restart(unittest.TestCase):
     def test_impossible_ends_are_refused(self):
         tmp = tempfile.mkdtemp(prefix="slagdem-restart-")
         try:
-            d = os.path.join(tmp, "r")
-            slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20",
-                    "--set", "particles.count=50", check=True)
+            d = small_run(tmp)
             before = {f: open(os.path.join(d, f), "rb").read() for f in ("energy.csv", "summary.json", "final_state.csv")}
             for args, what in ((["--end-tstar", "nan"], "--end-tstar"), (["--end-tstar", "inf"], "--end-tstar"),
                                (["--end-tstar", "1e300"], "at most"), (["--steps", "9000000000000000000"], "at most")):
@@ -292,13 +298,10 @@ class Restart(unittest.TestCase):
         finally:
             shutil.rmtree(tmp)
 
-
     def test_finished_run_with_nothing_to_do(self):
         tmp = tempfile.mkdtemp(prefix="slagdem-restart-")
         try:
-            d = os.path.join(tmp, "r")
-            slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20",
-                    "--set", "particles.count=50", check=True)
+            d = small_run(tmp)
             files = ("energy.csv", "summary.json", "final_state.csv", "wall_impacts.csv")
             before = {f: open(os.path.join(d, f), "rb").read() for f in files}
             r = slagdem("restart", d)
