@@ -15,7 +15,7 @@ Inputs (every one optional; the report says what is missing):
   DIR_RESULTS/<study>/         committed copies of sweep.csv and sweep.json (used when the sweep
                                folder is absent)
   tools/studies/reproduction/<study>.yaml   the sweep files (axes, reference, t*) when sweep.json is absent
-Studies: seed_spread (the baseline and the seed-to-seed spread), tangential_ratio, insertion, cohesion, rolling,
+Studies: seed_spread (the baseline and the seed-to-seed spread), tangential_ratio, insertion, wall_rolling, cohesion, rolling,
 time_step (readings), fully_developed (the long runs).
 
 A point is finished when its summary.json exists, is not older than its energy.csv, and the run reached
@@ -60,7 +60,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 NAN = float("nan")
 
-STUDIES = ["seed_spread", "tangential_ratio", "insertion", "cohesion", "rolling", "time_step", "fully_developed"]
+STUDIES = ["seed_spread", "tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step",
+           "fully_developed"]
 REGIME_OF_CASE = {"nsp-nsw-slice": "NSP–NSW", "nsp-sw-slice": "NSP–SW", "sp-nsw-slice": "SP–NSW",
                   "sp-sw-slice": "SP–SW"}
 REGIMES = ["NSP–NSW", "NSP–SW", "SP–NSW", "SP–SW"]
@@ -72,6 +73,9 @@ READINGS = {
     "insertion": ("R_ins", "0.005", "insertion radius R_ins in m: 5 mm as shipped, 8.66 mm (the printed formula "
                   "as printed), 6 mm (puts one particle from the insertion edge on the wall at 36 t*: chosen to "
                   "match statement 1, evidence only for the others); K_ref: NSP–NSW of the same R_ins and seed"),
+    "wall_rolling": ("mu_r_pw", "0.3", "rolling friction of the non-sticky wall: μ_r = 0.3 (the study's deck, "
+                     "shipped) against 0 (a LIGGGHTS wall fix that names no rolling model); K_ref: NSP–NSW of the "
+                     "same μ_r and seed"),
     "cohesion": ("cohesion", "sjkr", "cohesion area: `sjkr` (A = π a², the contact circle) against "
                  "`paper_eq9` (the printed eq. 9)"),
     "rolling": ("rolling", "cdt_noreverse", "rolling model on the sticky walls (particle–wall μ_r = 5e3): "
@@ -1247,7 +1251,7 @@ def readings_section(studies, out):
                "value of the axis, and for every other value whether its change against the shipped value exceeds "
                "2·sqrt(σ₁² + σ₂²) (**moves it**) or not (within the spread). The layer metrics are those of the "
                "final state (t/t* = 150).\n")
-    for name in ("tangential_ratio", "insertion", "cohesion", "rolling", "time_step"):
+    for name in ("tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step"):
         st = studies.get(name)
         axis, shipped, what = READINGS[name]
         out.append(f"### {name}: {what}\n")
