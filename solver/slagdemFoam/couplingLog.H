@@ -6,9 +6,12 @@
 #ifndef slagdem_couplingLog_H
 #define slagdem_couplingLog_H
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <iomanip>
@@ -57,7 +60,13 @@ public:
             while (std::getline(in, line))
             {
                 if (first) { first = false; if (line == header) continue; break; }
-                if (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= startStep)
+                // rows up to the start step are kept (a row cut short by a kill, or not a row, is not)
+                const std::size_t comma = line.find(',');
+                if (comma == std::string::npos || comma == 0) continue;
+                char* end = nullptr;
+                const long long step = std::strtoll(line.c_str(), &end, 10);
+                if (end == line.c_str() + comma && step <= startStep
+                    && std::count(line.begin(), line.end(), ',') == std::count(header, header + std::strlen(header), ','))
                     kept.push_back(line);
             }
         }
