@@ -817,7 +817,9 @@ int sweep_command(const std::string& spec_path, const Options& o) {
           goal = p.target_end_tstar > 0 ? p.target_end_tstar : static_cast<double>(p.target_steps) * p.dt / p.t_star;
           if (std::isfinite(t) && t > t0) left = (goal - t) * secs / (t - t0);
         }
-        parts.push_back(fmt::format("{} t/t* {:.1f}/{:.0f} (left {})", p.point.name, t, goal, duration(left)));
+        // (a point that has just started has no energy row yet)
+        parts.push_back(std::isfinite(t) ? fmt::format("{} t/t* {:.1f}/{:.0f} (left {})", p.point.name, t, goal, duration(left))
+                                         : fmt::format("{} starting", p.point.name));
       }
       std::cout << fmt::format("sweep: {}/{} finished, running: {}\n", fin, plans.size(), fmt::join(parts, "; "))
                 << std::flush;
