@@ -1,8 +1,11 @@
-// Two-way coupling conserves momentum over every coupling interval: the momentum drag gives the
-// particles (measured from their velocities) equals the momentum the exchange term takes from the gas
-// (measured from the velocities the gas solved for, sum of rho_g alpha V du over cells), to 1e-8
-// relative; for every drag law, both interaction models, both void fraction models and both
-// interpolations, on a periodic box with particles crossing cells and on the cylinder slice.
+// The coupling loop hands the gas what it takes from the particles, over every coupling interval: the
+// momentum drag gives the particles (measured from their velocities, the drag sub-steps and the
+// end-of-interval kick included) equals the momentum the exchange term takes from a cell-wise mock gas
+// (measured from the velocities it solved for, sum of rho_g alpha V du over cells), to 1e-8 relative;
+// for every drag law, both interaction models, both void fraction models and both interpolations, on a
+// periodic box with particles crossing cells and on the cylinder slice. The mock gas applies the
+// exchange term as written, so this checks the loop, not a gas solver: that slagdemFoam's equation
+// applies it is the independent test openfoam_coupled_MomentumConservation (tests/openfoam).
 // One-way coupling leaves the gas alone. K_sl and U_s have the values of their definition.
 #include <cmath>
 #include <ostream>
@@ -64,7 +67,7 @@ Worst run_and_check(const CellMesh& mesh, KickDriftDem& dem, CellwiseGas& gas, c
 using Combo = std::tuple<std::string, InteractionModel, VoidFractionModel, Interpolation>;
 class TwoWayBalance : public ::testing::TestWithParam<Combo> {};
 
-TEST_P(TwoWayBalance, MomentumConservedOverEachInterval) {
+TEST_P(TwoWayBalance, LoopGivesTheGasWhatItTakesFromTheParticles) {
   const auto [law, model, vfm, interp] = GetParam();
   // periodic box of 3 x 3 x 3 cells of 1 mm, 200 particles moving fast enough to cross cells
   const CartesianMesh mesh(Vec3::Zero(), Vec3::Constant(3e-3), {3, 3, 3}, {true, true, true});
