@@ -257,12 +257,7 @@ class Restart(unittest.TestCase):
             # pair contacts (and their histories), neighbour rebuilds and particle re-sorting are all
             # in play across the restart
             write_wall_state(os.path.join(tmp, "start.csv"))
-            text = re.sub(r"  count: 6050\n", "", open(case_path("sp-sw")).read()).replace(
-                "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
-                "    type: file\n    path: start.csv\n")
-            case = os.path.join(tmp, "case.yaml")
-            with open(case, "w") as f:
-                f.write(text)
+            case = file_start_case(tmp)
             common = ["--quiet", "--set", "output.energy_every=50", "--set", "neighbor.sort_every=2"]
             a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
             slagdem("run", case, "--out", a, "--set", "time.steps=3000", *common, check=True)
@@ -336,12 +331,7 @@ class Restart(unittest.TestCase):
                 for k in range(24):
                     phi = 2 * math.pi * k / 24
                     f.write(f"{100000 + k},{0.01 * math.cos(phi)!r},{0.01 * math.sin(phi)!r},0.0005,0,0,0,0,0,0,0.0001,particle\n")
-            text = re.sub(r"  count: 6050\n", "", open(case_path("sp-sw")).read()).replace(
-                "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
-                "    type: file\n    path: start.csv\n")
-            case = os.path.join(tmp, "case.yaml")
-            with open(case, "w") as f:
-                f.write(text)
+            case = file_start_case(tmp)
             run = os.path.join(tmp, "run")
             slagdem("run", case, "--out", run, "--quiet", "--set", "time.steps=1000", "--set",
                     "output={energy_every: 100, frame_every_tstar: 0.0025, checkpoint_every_tstar: 0}", check=True)
@@ -806,6 +796,17 @@ class CrashSafety(unittest.TestCase):
         self.assertFalse(os.path.exists(self.ckpt(run, 3000)))
         slagdem("restart", run, "--steps", "1000", "--quiet", check=True)  # from the checkpoint at step 2000
         assert_same_run(self, self.ref, run, "after a file-size limit: ")
+
+
+def file_start_case(tmp):
+    """tmp/case.yaml: the SP-SW slice case with its particles from tmp/start.csv."""
+    text = re.sub(r"  count: 6050\n", "", open(case_path("sp-sw")).read()).replace(
+        "    type: random_cylinder\n    radius: 0.005              # m, R_ins\n    seed: 1\n",
+        "    type: file\n    path: start.csv\n")
+    case = os.path.join(tmp, "case.yaml")
+    with open(case, "w") as f:
+        f.write(text)
+    return case
 
 
 def write_wall_state(path, seed=7):
