@@ -1,6 +1,16 @@
 cmake_minimum_required(VERSION 3.20)
 project(slagdem VERSION 0.1.0 LANGUAGES CXX)
 
+# ccache, when installed, caches compilations; paths below the source folder are hashed relative to
+# it, so a second checkout (another clone, the README-commands test's copy) reuses the first's
+# objects. -DSLAGDEM_CCACHE=OFF, or a CMAKE_CXX_COMPILER_LAUNCHER of one's own, turns it off.
+option(SLAGDEM_CCACHE "Compile through ccache when it is installed" ON)
+find_program(SLAGDEM_CCACHE_PROGRAM ccache)
+if(SLAGDEM_CCACHE AND SLAGDEM_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${SLAGDEM_CCACHE_PROGRAM})
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

@@ -23,6 +23,7 @@ target_compile_definitions(test_sweep PRIVATE SLAGDEM_SOURCE="${PROJECT_SOURCE_D
 add_subdirectory(analysis)
 add_subdirectory(coupling)
 add_subdirectory(install)
+add_subdirectory(docs)
 if(SLAGDEM_WITH_OPENFOAM)
   add_subdirectory(openfoam)
 endif()

@@ -4,7 +4,7 @@
 # cached in build-openfoam/; skipped when done).
 set -euo pipefail
 PACKAGES=(
-  ca-certificates g++ make cmake pkg-config
+  ca-certificates g++ make cmake pkg-config ccache
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liggghts

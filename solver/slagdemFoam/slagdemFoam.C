@@ -95,6 +95,35 @@ int main(int argc, char *argv[])
         }
     };
 
+    // SLAGDEM_MAX_STEPS, for trying commands out: the run ends after at most that many DEM steps
+    // (whole gas steps of couplingInterval DEM steps; without coupling, gas steps), written there
+    bool shortened = false;
+    {
+        std::int64_t limit = 0;
+        try
+        {
+            limit = ::slagdem::bridge::DemRun::step_limit();
+        }
+        catch (const std::exception& e)
+        {
+            FatalErrorInFunction << e.what() << exit(FatalError);
+        }
+        if (limit > 0)
+        {
+            const std::int64_t per = couplingLoop.valid() ? coupling.couplingInterval() : 1;
+            const std::int64_t gasSteps = std::max<std::int64_t>(1, (limit + per - 1)/per);
+            const scalar end = runTime.value() + scalar(gasSteps)*runTime.deltaTValue();
+            if (end < runTime.endTime().value() - 0.5*runTime.deltaTValue())
+            {
+                Info<< "SLAGDEM_MAX_STEPS=" << label(limit) << ": this run ends at time " << end
+                    << " (" << label(gasSteps) << " gas steps) instead of " << runTime.endTime().value()
+                    << nl;
+                runTime.setEndTime(end);
+                shortened = true;
+            }
+        }
+    }
+
     Info<< "\nStarting time loop\n" << endl;
     const auto wall0 = std::chrono::steady_clock::now();
     // coupling.csv in the case folder and the progress line (DEM step of the run's last one)
@@ -167,6 +196,17 @@ int main(int argc, char *argv[])
             dem->checkpoint();
         }
         runTime.printExecutionTime(Info);
+    }
+
+    if (shortened && !runTime.writeTime())
+    {
+        // the shortened end is a write time, with the DEM's frame and checkpoint
+        runTime.writeNow();
+        if (dem)
+        {
+            dem->write_frame();
+            dem->checkpoint();
+        }
     }
 
     if (dem)

@@ -403,6 +403,69 @@ class Restart(unittest.TestCase):
             shutil.rmtree(tmp)
 
 
+class StepLimit(unittest.TestCase):
+    """SLAGDEM_MAX_STEPS: runs for trying commands, shortened and marked as such."""
+
+    def run_limited(self, n, *args):
+        env = dict(os.environ, SLAGDEM_MAX_STEPS=str(n))
+        return subprocess.run([SLAGDEM, *args], capture_output=True, text=True, timeout=600, env=env)
+
+    def test_runs_restarts_and_times_beyond_them(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-limit-")
+        try:
+            d = os.path.join(tmp, "r")
+            r = self.run_limited(30, "run", case_path("nsp-nsw"), "--out", d, "--set", "particles.count=50")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("SLAGDEM_MAX_STEPS=30: this run ends at step 30 (t/t* = 0.0015)", r.stderr)
+            with open(os.path.join(d, "summary.json")) as f:
+                j = json.load(f)
+            self.assertEqual((j["steps"], j["shortened_by_max_steps"]), (30, 30))
+            _, rows = read_csv(os.path.join(d, "energy.csv"))
+            self.assertEqual(int(rows[-1][0]), 30)
+            # a restart goes 30 steps further, towards the end asked for
+            r = self.run_limited(30, "restart", d, "--end-tstar", "150", "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(d, "summary.json")) as f:
+                self.assertEqual(json.load(f)["steps"], 60)
+            # a time beyond the shortened run: its last frame, with a warning; refused without the variable
+            r = self.run_limited(30, "analyze", d, "--tstar", "50", "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertRegex(r.stderr, r"SLAGDEM_MAX_STEPS=30 is set, so the nearest one, 0\.003\d*, is used")
+            r = slagdem("analyze", d, "--tstar", "50", "--quiet")
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("no frame near t/t* = 50", r.stderr)
+            # unshortened (no variable), the run goes to the end asked for and loses the mark
+            slagdem("restart", d, "--steps", "10", "--quiet", check=True)
+            with open(os.path.join(d, "summary.json")) as f:
+                j = json.load(f)
+            self.assertEqual(j["steps"], 70)
+            self.assertNotIn("shortened_by_max_steps", j)
+            # a limit beyond the run's end changes nothing
+            d2 = os.path.join(tmp, "r2")
+            r = self.run_limited(1000, "run", case_path("nsp-nsw"), "--out", d2, "--quiet", "--set", "time.steps=20",
+                                 "--set", "particles.count=50")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(d2, "summary.json")) as f:
+                j = json.load(f)
+            self.assertEqual(j["steps"], 20)
+            self.assertNotIn("shortened_by_max_steps", j)
+        finally:
+            shutil.rmtree(tmp)
+
+    def test_bad_values_are_refused_before_anything_is_written(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-limit-")
+        try:
+            for bad in ("0", "-5", "2k", "1e3", " "):
+                d = os.path.join(tmp, "r")
+                r = self.run_limited(bad, "run", case_path("nsp-nsw"), "--out", d, "--quiet")
+                self.assertEqual(r.returncode, 2, (bad, r.stderr))
+                self.assertIn(f"SLAGDEM_MAX_STEPS (environment): expected a whole number of steps >= 1, got '{bad}'",
+                              r.stderr)
+                self.assertFalse(os.path.exists(d), bad)
+        finally:
+            shutil.rmtree(tmp)
+
+
 class PhysicalFaults(unittest.TestCase):
     """A run that goes physically wrong stops with exit 3 and a message naming the particle, where it is,
     the step and time, and what to change; never NaN in the outputs."""

@@ -64,7 +64,7 @@ Equilibrium detect_equilibrium(const std::vector<double>& t, const std::vector<d
     cands.push_back(c);
   }
   if (cands.empty()) {
-    e.reason = fmt::format("the history ({} .. {}) is shorter than two windows of {}", t[0], t[n - 1], w);
+    e.reason = fmt::format("the history ({:.6g} .. {:.6g}) is shorter than two windows of {:.6g}", t[0], t[n - 1], w);
     return e;
   }
   if (!cands.back().ok) {

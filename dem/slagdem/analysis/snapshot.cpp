@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -253,7 +255,17 @@ FrameRef nearest_frame(const std::vector<FrameRef>& frames, double target, bool 
   double gap = 0.0;
   for (std::size_t i = 1; i < frames.size(); ++i) gap = std::max(gap, key_of(frames[i]) - key_of(frames[i - 1]));
   const double reach = 0.5 * gap + 1e-9 * std::max(1.0, std::abs(target));
-  if (!std::isfinite(target) || target > last + reach || target < first - reach)
+  const bool outside = !std::isfinite(target) || target > last + reach || target < first - reach;
+  // runs shortened for trying commands (SLAGDEM_MAX_STEPS, see run_step_limit) stand in with their
+  // nearest end, said on stderr
+  const char* limit = std::getenv("SLAGDEM_MAX_STEPS");
+  if (outside && std::isfinite(target) && limit != nullptr && *limit != '\0') {
+    std::cerr << fmt::format("slagdem: warning: {}: no frame near {} {} (the frames span {:.6g} to {:.6g}); "
+                             "SLAGDEM_MAX_STEPS={} is set, so the nearest one, {:.6g}, is used\n",
+                             run_dir, by_step ? "step" : "t/t* =", target, first, last, limit, key_of(*best));
+    return *best;
+  }
+  if (outside)
     throw InputError(fmt::format("{}: no frame near {} {} — the frames span {} {:.6g} to {:.6g}; choose a time within "
                                  "them, or continue the run (slagdem restart {} --end-tstar ...)",
                                  run_dir, by_step ? "step" : "t/t* =", target, by_step ? "steps" : "t/t*", first, last,

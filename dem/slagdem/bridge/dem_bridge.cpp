@@ -110,6 +110,14 @@ DemRun::DemRun() : impl_(std::make_unique<Impl>()) {}
 DemRun::~DemRun() = default;
 
 bool DemRun::join_host_mpi() { return parallel::join_running_mpi(); }
+
+std::int64_t DemRun::step_limit() {
+  try {
+    return run_step_limit().value_or(0);
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+}
 int DemRun::process_count() { return parallel::Comm::world().size(); }
 
 // (setting a run up, any error but a physical fault means the case cannot be started: bad input)

@@ -95,6 +95,10 @@ class DemRun {
   Span<double> mass() const;    // n [kg]
   Span<std::int64_t> id() const;
 
+  // SLAGDEM_MAX_STEPS (slagdem::run_step_limit): the most DEM steps a run may take from its start,
+  // for trying commands out; 0 when unset. Throws InputError for a bad value.
+  static std::int64_t step_limit();
+
   // --- stepping
   // `steps` DEM steps with one external force. force (may be empty) is called once with the state
   // at the start (x(), v() current) and fills 3 n doubles [N]; it kicks the velocities by

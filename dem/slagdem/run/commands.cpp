@@ -70,6 +70,7 @@ int run_and_finish(Run& r, bool quiet) {
 }  // namespace
 
 int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) {
+  const std::optional<std::int64_t> limit = run_step_limit();  // (before anything is touched)
   std::unique_ptr<Run> r = Run::open(c, out_dir, opts.force);
   try {
     r->create_folder(out_dir, opts.force);
@@ -81,10 +82,12 @@ int run_case(const Case& c, const std::string& out_dir, const RunOptions& opts) 
   if (!opts.quiet && comm.root())
     std::cerr << fmt::format("slagdem: {} — {} particles, dt = {:.3g} s, t* = {:.4g} s, {} steps -> {}{}\n", c.name, n, c.time.dt, r->derived().t_star, r->derived().total_steps,
                              out_dir, comm.parallel() ? fmt::format(" ({} processes)", comm.size()) : std::string());
+  if (limit) r->limit_steps(*limit, opts.quiet);
   return run_and_finish(*r, opts.quiet);
 }
 
 int restart_run(const std::string& dir, const RunOptions& opts) {
+  const std::optional<std::int64_t> limit = run_step_limit();
   std::unique_ptr<Run> r;
   try {
     r = Run::resume(dir, Run::Continuation{opts.steps, opts.end_tstar, false});
@@ -113,6 +116,7 @@ int restart_run(const std::string& dir, const RunOptions& opts) {
     std::cerr << fmt::format("slagdem: restart {} from {} (step {}) to step {}{}\n", dir,
                              r->checkpoint_loaded().filename().string(), r->system().step_count(), r->end_step(),
                              comm.parallel() ? fmt::format(" on {} processes", comm.size()) : std::string());
+  if (limit) r->limit_steps(*limit, opts.quiet);
   return run_and_finish(*r, opts.quiet);
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <vector>
 
@@ -97,6 +98,41 @@ Case read_run_folder_case(const std::string& dir_s) {
     c = io::read_case((dir / "case.resolved.yaml").string());
   });
   return c;
+}
+
+std::optional<std::int64_t> run_step_limit() {
+  const char* v = std::getenv("SLAGDEM_MAX_STEPS");
+  if (v == nullptr || *v == '\0') return std::nullopt;
+  const std::string text(v);
+  std::size_t used = 0;
+  long long n = 0;
+  try {
+    n = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || n < 1)
+    throw InputError(fmt::format("SLAGDEM_MAX_STEPS (environment): expected a whole number of steps >= 1, got '{}' "
+                                 "(unset it for runs to their end)", text));
+  return static_cast<std::int64_t>(n);
+}
+
+bool Run::limit_steps(std::int64_t n, bool quiet) {
+  const std::int64_t k = s_->step_count();
+  if (n < 1 || end_step_ - k <= n) return false;
+  const std::int64_t asked = end_step_;
+  end_step_ = k + n;
+  shortened_by_ = n;
+  if (!quiet && comm_.root()) {
+    const double ts = d_.t_star;
+    auto at = [&](std::int64_t step) {
+      return ts > 0.0 ? fmt::format("step {} (t/t* = {:.4g})", step, static_cast<double>(step) * c_.time.dt / ts)
+                      : fmt::format("step {}", step);
+    };
+    std::cerr << fmt::format("slagdem: SLAGDEM_MAX_STEPS={}: this run ends at {} instead of {}\n", n, at(end_step_),
+                             at(asked));
+  }
+  return true;
 }
 
 Run::Run(const Case& c)
@@ -389,7 +425,8 @@ void Run::finish() {
     at_root([&] { folder_->write_final_state(*w); });
     release_gathered();
   }
-  const std::string json = summary_json(*s_, c_, d_, sch_, Segment{segment_wall_, s_->step_count() - segment_start_step_});
+  const std::string json = summary_json(*s_, c_, d_, sch_,
+                                        Segment{segment_wall_, s_->step_count() - segment_start_step_, shortened_by_});
   at_root([&] { folder_->write_summary(json); });
 }
 

@@ -43,6 +43,13 @@ Particles initial_particles(const Case& c);
 // (at least 1 m/s) must last 10 steps. Warns (stderr) when dt exceeds 0.2 of the Rayleigh time.
 void check_time_step(const Case& c, const Particles& p);
 
+// SLAGDEM_MAX_STEPS, for trying commands out: when set, every `slagdem run`, `restart` and sweep
+// point (and the coupled solver) ends at most that many steps after it starts, says so, and records
+// it in summary.json (shortened_by_max_steps); a time asked of such a run beyond its end (analyze or
+// compare --tstar) takes its last frame, with a warning. Unset or empty: no limit. Throws InputError
+// for anything but a whole number >= 1.
+std::optional<std::int64_t> run_step_limit();
+
 // The case of a run folder (its case.resolved.yaml; collective). Throws InputError.
 Case read_run_folder_case(const std::string& dir);
 
@@ -70,6 +77,9 @@ class Run {
   // Steps to the end step with the outputs due, the progress line unless quiet, and a stop with a
   // checkpoint at SIGINT/SIGTERM: returns 0, or 130 when stopped by a signal.
   int run_to_end(bool quiet);
+  // Ends the run at most n steps from its current step (run_step_limit); true when that is earlier
+  // than its end. The note on stderr names the variable, unless quiet.
+  bool limit_steps(std::int64_t n, bool quiet);
   // `steps` steps with the outputs due (the coupled solver's stepping; no signal handling).
   void advance(std::int64_t steps);
   // The outputs due at the current step (`last`: a segment's last step, which writes them all).
@@ -123,6 +133,7 @@ class Run {
   io::FolderLock lock_;
   std::string locked_;  // the folder lock_ holds (at the root)
   std::int64_t end_step_ = 0;
+  std::int64_t shortened_by_ = 0;  // limit_steps: the limit that ended this segment early
   std::filesystem::path loaded_;
   std::unique_ptr<System> gathered_;
   NeighborList::Saved gathered_histories_;

@@ -78,6 +78,8 @@ std::string summary_json(const System& s, const Case& c, const Derived& d, const
                  {"rolling", c.models.rolling},
                  {"cohesion", c.models.cohesion}};
   j["steps_this_segment"] = seg.steps;
+  // a try-out run ended before the end it was asked for (run_step_limit)
+  if (seg.shortened_by > 0) j["shortened_by_max_steps"] = seg.shortened_by;
   j["wall_seconds"] = seg.wall_seconds;
   j["particle_steps_per_second"] = rate;
   j["max_kinetic_energy"] = sch.max_kinetic_energy;

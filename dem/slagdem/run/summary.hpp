@@ -18,6 +18,7 @@ struct OutputSchedule;
 struct Segment {
   double wall_seconds = 0.0;
   std::int64_t steps = 0;
+  std::int64_t shortened_by = 0;  // SLAGDEM_MAX_STEPS when it ended this segment early (0: it did not)
 };
 
 // The text of summary.json (collective on several processes; the same text on every process).

@@ -471,6 +471,19 @@ std::int64_t summary_steps(const fs::path& dir) {
   }
 }
 
+// A run that SLAGDEM_MAX_STEPS ended early (summary.json's shortened_by_max_steps): finished as far
+// as this sweep goes, and not continued towards a plateau.
+bool summary_shortened(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return j.contains("shortened_by_max_steps");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 bool has_checkpoint(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir / "checkpoints", ec)) return false;
@@ -706,8 +719,11 @@ int sweep_command(const std::string& spec_path, const Options& o) {
   const std::string exe = self_exe();
   std::vector<std::string> launcher;
   if (o.mpi > 1) {
+    // $MPIRUN, else Open MPI's mpirun as tools/mpirun runs it: more processes than cores allowed,
+    // and as root
     const char* m = std::getenv("MPIRUN");
-    launcher = split_words(m && *m ? m : "mpirun");
+    launcher = split_words(m && *m ? m : geteuid() == 0 ? "mpirun --oversubscribe --allow-run-as-root"
+                                                        : "mpirun --oversubscribe");
     launcher.insert(launcher.end(), {"-np", std::to_string(o.mpi)});
   }
   struct sigaction sa {};
@@ -772,9 +788,10 @@ int sweep_command(const std::string& spec_path, const Options& o) {
       Plan& p = plans[it->plan];
       const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
-      if (code == 0 && summary_steps(p.dir) >= p.target_steps) {
+      const bool shortened = code == 0 && summary_shortened(p.dir);
+      if (code == 0 && (summary_steps(p.dir) >= p.target_steps || shortened)) {
         p.status = "finished";
-        if (spec.until_plateau.on && p.t_star > 0 && !g_stop) {
+        if (spec.until_plateau.on && p.t_star > 0 && !g_stop && !shortened) {
           const analysis::EnergySeries es = analysis::read_energy((p.dir / "energy.csv").string());
           const double want = plateau_end(es.t_over_tstar, es.k, spec.until_plateau, o.equilibrium);
           const double advanced = es.t_over_tstar.empty() ? 0.0 : es.t_over_tstar.back() - it->t_start;
@@ -793,7 +810,8 @@ int sweep_command(const std::string& spec_path, const Options& o) {
         ++failed;
       }
       if (!o.quiet)
-        std::cout << fmt::format("sweep: {} {} after {} (log: {})\n", p.point.name, p.status, duration(secs),
+        std::cout << fmt::format("sweep: {} {}{} after {} (log: {})\n", p.point.name, p.status,
+                                 shortened ? " (shortened by SLAGDEM_MAX_STEPS)" : "", duration(secs),
                                  (out / "logs" / (p.point.name + ".log")).string())
                   << std::flush;
       running.erase(it);
