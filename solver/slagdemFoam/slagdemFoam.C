@@ -115,9 +115,9 @@ int main(int argc, char *argv[])
             const scalar end = runTime.value() + scalar(gasSteps)*runTime.deltaTValue();
             if (end < runTime.endTime().value() - 0.5*runTime.deltaTValue())
             {
-                Info<< "SLAGDEM_MAX_STEPS=" << label(limit) << ": this run ends at time " << end
-                    << " (" << label(gasSteps) << " gas steps) instead of " << runTime.endTime().value()
-                    << nl;
+                Info<< "SLAGDEM_MAX_STEPS=" << label(limit) << ": this run ends at time " << Foam::name(end)
+                    << " s (" << label(gasSteps) << " gas steps) instead of "
+                    << Foam::name(runTime.endTime().value()) << " s" << nl;
                 runTime.setEndTime(end);
                 shortened = true;
             }
