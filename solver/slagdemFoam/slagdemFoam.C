@@ -120,6 +120,7 @@ int main(int argc, char *argv[])
                     << Foam::name(runTime.endTime().value()) << " s" << nl;
                 runTime.setEndTime(end);
                 shortened = true;
+                if (dem) dem->mark_shortened(limit);
             }
         }
     }

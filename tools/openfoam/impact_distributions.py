@@ -72,6 +72,9 @@ def main(argv=None):
         row(f"{name} quantiles 10 / 25 / 50 / 75 / 90 %",
             lambda d, k=k: " / ".join(f"{quantile(d[k], q):.2f}" for q in (0.1, 0.25, 0.5, 0.75, 0.9)) if d[k] else "—")
     print("\n".join(out))
+    if not any(d[2] for d in data):
+        print("\nNo run has wall impacts: no histograms.")
+        return 0
     for k, name, lo, hi in ((2, "speed [m/s]", 0.0, None), (3, "angle [deg]", 0.0, 90.0)):
         top = hi if hi is not None else max(max(d[k]) for d in data if d[k])
         edges = [lo + (top - lo) * i / 10 for i in range(11)]

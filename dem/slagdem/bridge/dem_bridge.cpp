@@ -250,6 +250,8 @@ void DemRun::write_frame() {
   m.guarded([&] { m.run->write_frame(); });
 }
 
+void DemRun::mark_shortened(std::int64_t limit) { impl_->run->mark_shortened(limit); }
+
 void DemRun::finish() {
   Impl& m = *impl_;
   if (!m.run->has_folder() || m.run->finished()) return;

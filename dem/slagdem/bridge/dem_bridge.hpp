@@ -98,6 +98,8 @@ class DemRun {
   // SLAGDEM_MAX_STEPS (slagdem::run_step_limit): the most DEM steps a run may take from its start,
   // for trying commands out; 0 when unset. Throws InputError for a bad value.
   static std::int64_t step_limit();
+  // The host ended the run early by that limit: summary.json says so (shortened_by_max_steps).
+  void mark_shortened(std::int64_t limit);
 
   // --- stepping
   // `steps` DEM steps with one external force. force (may be empty) is called once with the state

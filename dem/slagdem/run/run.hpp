@@ -80,6 +80,8 @@ class Run {
   // Ends the run at most n steps from its current step (run_step_limit); true when that is earlier
   // than its end. The note on stderr names the variable, unless quiet.
   bool limit_steps(std::int64_t n, bool quiet);
+  // The host (the coupled solver) ended the run early by SLAGDEM_MAX_STEPS = n: said in summary.json.
+  void mark_shortened(std::int64_t n) { shortened_by_ = n; }
   // `steps` steps with the outputs due (the coupled solver's stepping; no signal handling).
   void advance(std::int64_t steps);
   // The outputs due at the current step (`last`: a segment's last step, which writes them all).

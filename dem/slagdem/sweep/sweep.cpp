@@ -492,6 +492,22 @@ bool has_checkpoint(const fs::path& dir) {
   return false;
 }
 
+// The step of a run folder's newest checkpoint (step-<N>.ckpt); -1 without one.
+std::int64_t newest_checkpoint_step(const fs::path& dir) {
+  std::error_code ec;
+  std::int64_t best = -1;
+  if (!fs::is_directory(dir / "checkpoints", ec)) return best;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec)) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() != ".ckpt" || f.rfind("step-", 0) != 0) continue;
+    try {
+      best = std::max<std::int64_t>(best, std::stoll(f.substr(5)));
+    } catch (const std::exception&) {
+    }
+  }
+  return best;
+}
+
 // Last t/t* in a run folder's energy.csv (its last complete row); NaN if none.
 double last_tstar(const fs::path& dir) {
   std::ifstream in(dir / "energy.csv", std::ios::binary);
@@ -665,7 +681,10 @@ int sweep_command(const std::string& spec_path, const Options& o) {
         }
       } else if (has_checkpoint(have_dir)) {
         pl.action = Action::resume;
-        if (!same_end) {
+        // a point continued past its case's end (until_plateau) and stopped there without its
+        // summary: finished where its checkpoint is, then judged as a finished point
+        if (same_end && newest_checkpoint_step(have_dir) >= pl.target_steps) pl.extra = {"--steps", "0"};
+        else if (!same_end) {
           if (d.t_star <= 0)
             throw InputError(fmt::format("{}: point '{}': the end of its run changed, and its case has no t* (no swirl "
                                          "body force) to continue it by; use another --out folder",

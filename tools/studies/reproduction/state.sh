@@ -7,7 +7,7 @@
 # A point's state is what `slagdem restart` needs to continue it exactly: case.resolved.yaml, its newest
 # checkpoint (particles, contact histories, impacts, output schedule) and energy.csv (gzip); for a point
 # that the sweep (sweep.json) counts finished also summary.json, final_state.csv and wall_impacts.csv
-# (gzip), which `analyze` reads.
+# (gzip), which `analyze` reads — and so for a point whose summary.json is of its newest checkpoint.
 # The VTK frames are left out (the restored folder lists the frames it has). After `restore`, run the
 # sweep command again: it resumes every point from its checkpoint.
 set -euo pipefail
@@ -32,7 +32,13 @@ try:
     print(next(q["status"] for q in json.load(open(sys.argv[1]))["points"] if q["name"] == sys.argv[2]))
 except Exception:
     print("")' "$from/sweep.json" "$name")
-      if [ -f "$p/summary.json" ] && [ "$status" = finished ]; then
+      # (or a point whose summary is of its newest checkpoint: it ended there, e.g. after a stopped sweep)
+      at_end=$(/usr/bin/python3 -c 'import json,re,sys
+try:
+    print(int(json.load(open(sys.argv[1]))["steps"]) == int(re.search(r"step-0*([0-9]+)[.]ckpt$", sys.argv[2]).group(1)))
+except Exception:
+    print(False)' "$p/summary.json" "$ck")
+      if [ -f "$p/summary.json" ] && { [ "$status" = finished ] || [ "$at_end" = True ]; }; then
         cp "$p/summary.json" "$tmp/"
         for f in final_state.csv wall_impacts.csv; do [ -f "$p/$f" ] && gzip -9 -c "$p/$f" > "$tmp/$f.gz"; done
       fi
