@@ -17,7 +17,8 @@ How they run:
 - shortened by nothing but the documented variable SLAGDEM_MAX_STEPS=N (README, "Trying the
   commands"): every slagdem run, restart, sweep point and coupled run ends N steps after it starts;
 - the copy shares the checkout's prepared OpenFOAM headers (build-openfoam/, what
-  tools/install-deps.sh prepares once per machine, as it installs the Debian packages once);
+  tools/install-deps.sh prepares once per machine, as it installs the Debian packages once) and the
+  user's ccache folder (so its build reuses the checkout's compilations when ccache is installed);
 - the one line not run is `tools/test.sh`, the command that runs this test (CI runs it: .ci/run, which
   is checked to run exactly it).
 
@@ -148,6 +149,12 @@ def main():
     os.makedirs(home)
     copy_checkout(src, copy)
     env = dict(os.environ)
+    # ccache keeps the user's cache (its default is under HOME, which changes here), so that the
+    # copy's build reuses the checkout's compilations
+    if shutil.which("ccache") and "CCACHE_DIR" not in env:
+        got = subprocess.run(["ccache", "-k", "cache_dir"], capture_output=True, text=True)
+        if got.returncode == 0 and got.stdout.strip():
+            env["CCACHE_DIR"] = got.stdout.strip()
     env.update(HOME=home, SLAGDEM_MAX_STEPS=str(a.max_steps),
                PATH=os.path.join(home, ".local", "bin") + os.pathsep + env.get("PATH", ""))
     for k in ("SLAGDEM", "SLAGDEM_FOAM", "MPIRUN"):   # the commands as written, not as this shell has them
