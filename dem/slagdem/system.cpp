@@ -518,7 +518,10 @@ void System::pass(PassState& ps) {
   const Vec3* const xb = p_.x_build.data();
   const double* const inv_mass = p_.inv_mass.data();
   const double* const inv_inertia = p_.inv_inertia.data();
+  const double* const mass = p_.mass.data();
+  const double* const radius = p_.radius.data();
   std::uint8_t* const loaded = loaded_.data();
+  const Swirl swirl_force(case_.body_force);
   Energies e;
   double maxd2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -534,10 +537,10 @@ void System::pass(PassState& ps) {
     const double hm = h * inv_mass[i];
     const double hi = h * inv_inertia[i];
     if constexpr (kBodyAndSecondHalf) {
-      if (swirl) f += body_force(p_.mass[i], x[i]);
+      if (swirl) f += swirl_force(mass[i], x[i]);
       v[i] += hm * f;
       w[i] += hi * t;
-      add_energies(i, e);
+      add_energies(mass[i], radius[i], v[i], w[i], e);
     }
     if constexpr (kFirstHalf) {
       v[i] += hm * f;

@@ -112,10 +112,14 @@ class System {
 
   // Kinetic energies of all particles (of every process: collective with a decomposition).
   Energies energies() const;
-  // adds particle i's kinetic energies to e (the one expression both sums use)
+  // adds the kinetic energies of a particle of mass m, radius r, velocity v and spin w to e (the
+  // one expression both sums use)
+  static void add_energies(double m, double r, const Vec3& v, const Vec3& w, Energies& e) {
+    e.translational += 0.5 * m * v.squaredNorm();
+    e.rotational += 0.5 * (0.4 * m * r * r) * w.squaredNorm();
+  }
   void add_energies(std::size_t i, Energies& e) const {
-    e.translational += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
-    e.rotational += 0.5 * (0.4 * p_.mass[i] * p_.radius[i] * p_.radius[i]) * p_.omega[i].squaredNorm();
+    add_energies(p_.mass[i], p_.radius[i], p_.v[i], p_.omega[i], e);
   }
   // The kinetic energies at the end of the last step(), summed during its final half kick
   // (bitwise equal to energies() then); energies() before the first step.
@@ -189,13 +193,22 @@ class System {
   // Body force of eqs. 10-11 on a particle of mass m at x (zero for `none`):
   // F = m w^2 rho (e_rho + a e_theta) = m w^2 (x - a y, y + a x, 0) for rho < r'.
   Vec3 body_force(double m, const Vec3& x) const {
-    const BodyForce& b = case_.body_force;
-    if (b.type != BodyForceType::swirl) return Vec3::Zero();
-    const double rho2 = x.x() * x.x() + x.y() * x.y();
-    if (rho2 >= b.cutoff_radius * b.cutoff_radius) return Vec3::Zero();
-    const double k = m * b.omega * b.omega;
-    return Vec3(k * (x.x() - b.tangential_ratio * x.y()), k * (x.y() + b.tangential_ratio * x.x()), 0.0);
+    if (case_.body_force.type != BodyForceType::swirl) return Vec3::Zero();
+    return Swirl(case_.body_force)(m, x);
   }
+  // The swirl force with its numbers taken out of the case once (the pass over the particles keeps
+  // them in registers; stores to the particles cannot change them).
+  struct Swirl {
+    double omega, a, cutoff2;
+    explicit Swirl(const BodyForce& b)
+        : omega(b.omega), a(b.tangential_ratio), cutoff2(b.cutoff_radius * b.cutoff_radius) {}
+    Vec3 operator()(double m, const Vec3& x) const {
+      const double rho2 = x.x() * x.x() + x.y() * x.y();
+      if (rho2 >= cutoff2) return Vec3::Zero();
+      const double k = m * omega * omega;
+      return Vec3(k * (x.x() - a * x.y()), k * (x.y() + a * x.x()), 0.0);
+    }
+  };
 
  private:
   friend class ForceEngineAccess;  // (system.cpp: what the force loops update)
