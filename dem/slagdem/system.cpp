@@ -375,6 +375,7 @@ void System::rebuild_from_build_positions(const NeighborList::Saved& history) {
     }
     for (std::size_t i = n_owned_; i < p_.size(); ++i) add_row(boundary_spans_, i);
   }
+  note_uniformity();
   need_rebuild_ = false;
   max_disp2_ = 0.0;
   near_reach_ = -1.0;
@@ -502,7 +503,19 @@ void System::finish_ghosts() {
 // looks at, B of one step and A of the next run as one pass (BA) over the particles, and that
 // pass also clears the forces for the next contact loop. Each particle sees exactly the
 // operations, in the same order, of the separate passes, so the results are bitwise the same.
-template <bool kBodyAndSecondHalf, bool kFirstHalf>
+void System::note_uniformity() {
+  Uniform u;
+  const std::size_t n = n_owned_;
+  if (n > 0) {
+    u = {true, p_.mass[0], p_.radius[0], p_.inv_mass[0], p_.inv_inertia[0]};
+    for (std::size_t i = 1; i < n && u.on; ++i)
+      u.on = p_.mass[i] == u.mass && p_.radius[i] == u.radius && p_.inv_mass[i] == u.inv_mass &&
+             p_.inv_inertia[i] == u.inv_inertia;
+  }
+  uniform_ = u;
+}
+
+template <bool kBodyAndSecondHalf, bool kFirstHalf, bool kUniform>
 void System::pass(PassState& ps) {
   const double dt = dt_;
   const double h = 0.5 * dt;
@@ -522,6 +535,7 @@ void System::pass(PassState& ps) {
   const double* const radius = p_.radius.data();
   std::uint8_t* const loaded = loaded_.data();
   const Swirl swirl_force(case_.body_force);
+  const Uniform u = uniform_;  // (in registers: stores to the particles cannot change it)
   Energies e;
   double maxd2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -534,13 +548,14 @@ void System::pass(PassState& ps) {
       f = force[i];
       t = torque[i];
     }
-    const double hm = h * inv_mass[i];
-    const double hi = h * inv_inertia[i];
+    const double hm = h * (kUniform ? u.inv_mass : inv_mass[i]);
+    const double hi = h * (kUniform ? u.inv_inertia : inv_inertia[i]);
+    const double mi = kUniform ? u.mass : mass[i];
     if constexpr (kBodyAndSecondHalf) {
-      if (swirl) f += swirl_force(mass[i], x[i]);
+      if (swirl) f += swirl_force(mi, x[i]);
       v[i] += hm * f;
       w[i] += hi * t;
-      add_energies(mass[i], radius[i], v[i], w[i], e);
+      add_energies(mi, kUniform ? u.radius : radius[i], v[i], w[i], e);
     }
     if constexpr (kFirstHalf) {
       v[i] += hm * f;

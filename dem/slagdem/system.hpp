@@ -216,8 +216,15 @@ class System {
     double maxd2 = 0.0;  // largest squared displacement since the last build (first half)
     Energies e;          // kinetic energies after the second half
   };
-  template <bool kBodyAndSecondHalf, bool kFirstHalf>
+  template <bool kBodyAndSecondHalf, bool kFirstHalf, bool kUniform>
   void pass(PassState& ps);
+  // pass<...> for this system's particles: one radius and mass for all (uniform_) or each its own
+  template <bool kBodyAndSecondHalf, bool kFirstHalf>
+  void pass(PassState& ps) {
+    if (uniform_.on) pass<kBodyAndSecondHalf, kFirstHalf, true>(ps);
+    else pass<kBodyAndSecondHalf, kFirstHalf, false>(ps);
+  }
+  void note_uniformity();
   void end_of_step(const Energies& e);
   void rebuild_decomposed(bool allow_sort);
   void sort_by_cell_if_due(bool allow_sort);
@@ -244,6 +251,13 @@ class System {
   double near_reach_ = -1.0;
   bool prune_ = true;
   std::vector<std::uint8_t> loaded_;
+  // Whether every owned particle has the same radius, mass, inverse mass and inverse inertia (as
+  // doubles, exactly), and those numbers: the pass then uses them instead of reading four arrays
+  // (the same operations on the same numbers). Set at every neighbour build.
+  struct Uniform {
+    bool on = false;
+    double mass = 0.0, radius = 0.0, inv_mass = 0.0, inv_inertia = 0.0;
+  } uniform_;
   void select_near_pairs();
   RunRecord rec_;
   double dt_ = 0.0;
