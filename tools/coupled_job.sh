@@ -65,10 +65,12 @@ control_dict() {
 # the latest time folder of a run (0 for a new one)
 latest_time() { ls -d "$1"/[0-9]* 2>/dev/null | xargs -n1 basename | sort -g | tail -1; }
 # a run that reached its endTime
-# (a run shortened by SLAGDEM_MAX_STEPS ended where it was told to: finished, as its summary says)
+# (a run shortened by SLAGDEM_MAX_STEPS counts as finished only while the variable is set; without
+# it, the run is continued to its endTime)
 finished() {
   [ -f "$RUNS/$1/dem/summary.json" ] &&
-    { [ -d "$RUNS/$1/$(end_time "$1")" ] || grep -q '"shortened_by_max_steps"' "$RUNS/$1/dem/summary.json"; }
+    { [ -d "$RUNS/$1/$(end_time "$1")" ] ||
+      { [ -n "${SLAGDEM_MAX_STEPS:-}" ] && grep -q '"shortened_by_max_steps"' "$RUNS/$1/dem/summary.json"; }; }
 }
 export -f end_time control_dict latest_time finished
 

@@ -26,7 +26,11 @@ run_one() {
   local r=$1 dir=runs/body-force/$1-slice
   local set=()
   [ -n "$TSTAR" ] && set=(--set "time.end_tstar=$TSTAR")
-  if [ -f "$dir/summary.json" ] && [ -z "$TSTAR" ]; then
+  # a run that SLAGDEM_MAX_STEPS shortened is finished only while the variable is set; without it,
+  # it is continued to the case's end
+  local shortened=0
+  grep -q '"shortened_by_max_steps"' "$dir/summary.json" 2>/dev/null && [ -z "${SLAGDEM_MAX_STEPS:-}" ] && shortened=1
+  if [ -f "$dir/summary.json" ] && [ -z "$TSTAR" ] && [ "$shortened" -eq 0 ]; then
     echo "main_job: $r: finished earlier, kept ($dir)"
   elif [ -d "$dir/checkpoints" ] && ls "$dir"/checkpoints/*.ckpt >/dev/null 2>&1; then
     if [ -n "$TSTAR" ]; then "$SLAGDEM" restart "$dir" --end-tstar "$TSTAR"; else "$SLAGDEM" restart "$dir"; fi
@@ -52,4 +56,6 @@ done
 "$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out results
 echo "main_job: report in results/report.md; figures results/k_star.png, results/topview.png, results/wall_patch.png,"
 echo "          results/profiles.png, results/impacts.png (each with the CSV of its numbers)"
+[ -n "${SLAGDEM_MAX_STEPS:-}" ] && echo "main_job: SLAGDEM_MAX_STEPS=$SLAGDEM_MAX_STEPS shortened the runs: results/ shows a try-out, not results" \
+  "(git checkout results restores the committed ones; without the variable the runs are continued to their end)" >&2
 exit $status
