@@ -14,8 +14,8 @@ How they run:
   that nothing of the checkout is touched; each block with `bash -e -o pipefail`, from the copy's
   top folder, HOME in the work folder (so `cmake --install build --prefix ~/.local` goes there) and
   ~/.local/bin on PATH, as the README says to put it;
-- shortened by nothing but the documented variable SLAGDEM_MAX_STEPS=N (README, "Trying the
-  commands"): every slagdem run, restart, sweep point and coupled run ends N steps after it starts;
+- shortened by nothing but the documented variable SLAGDEM_MAX_STEPS=N (README, "Trying a
+  command in seconds"): every slagdem run, restart, sweep point and coupled run ends N steps after it starts;
 - the copy shares the checkout's prepared OpenFOAM headers (build-openfoam/, what
   tools/install-deps.sh prepares once per machine, as it installs the Debian packages once) and the
   user's ccache folder (so its build reuses the checkout's compilations when ccache is installed);
