@@ -359,4 +359,11 @@ OutputSchedule read_checkpoint(const fs::path& file, System& s) {
 
 std::uint64_t case_digest(const Case& c) { return fnv1a(write_case_yaml(c)); }
 
+std::int64_t newest_checkpoint_step(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir / "checkpoints", ec)) return -1;
+  const std::vector<fs::path> v = list_checkpoints(dir);
+  return v.empty() ? -1 : step_of(v.back());
+}
+
 }  // namespace slagdem::io

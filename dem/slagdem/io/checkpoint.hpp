@@ -43,6 +43,10 @@ std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const S
 std::optional<std::filesystem::path> find_checkpoint(const std::filesystem::path& dir,
                                                      std::vector<std::string>& warnings, bool set_aside = false);
 
+// The step of DIR's newest checkpoint by its name (step-<step>.ckpt; not read, nor checked); -1
+// without one.
+std::int64_t newest_checkpoint_step(const std::filesystem::path& dir);
+
 // Loads a checkpoint into a System built from the run's resolved case.
 OutputSchedule read_checkpoint(const std::filesystem::path& file, System& s);
 

@@ -24,6 +24,7 @@
 
 #include "slagdem/case.hpp"
 #include "slagdem/io/case_reader.hpp"
+#include "slagdem/io/checkpoint.hpp"
 #include "slagdem/io/folder_lock.hpp"
 #include "slagdem/io/output.hpp"
 
@@ -460,27 +461,22 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-std::int64_t summary_steps(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) return -1;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    return j.at("steps").get<std::int64_t>();
-  } catch (const std::exception&) {
-    return -1;
-  }
-}
+// What a run folder's summary.json says of its end: the step reached (-1 without a summary), and
+// whether SLAGDEM_MAX_STEPS ended it early (shortened_by_max_steps: finished as far as a sweep goes,
+// and not continued towards a plateau).
+struct SummaryEnd {
+  std::int64_t steps = -1;
+  bool shortened = false;
+};
 
-// A run that SLAGDEM_MAX_STEPS ended early (summary.json's shortened_by_max_steps): finished as far
-// as this sweep goes, and not continued towards a plateau.
-bool summary_shortened(const fs::path& dir) {
+SummaryEnd summary_end(const fs::path& dir) {
   std::ifstream in(dir / "summary.json");
-  if (!in) return false;
+  if (!in) return {};
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    return j.contains("shortened_by_max_steps");
+    return {j.at("steps").get<std::int64_t>(), j.contains("shortened_by_max_steps")};
   } catch (const std::exception&) {
-    return false;
+    return {};
   }
 }
 
@@ -490,22 +486,6 @@ bool has_checkpoint(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec))
     if (e.path().extension() == ".ckpt") return true;
   return false;
-}
-
-// The step of a run folder's newest checkpoint (step-<N>.ckpt); -1 without one.
-std::int64_t newest_checkpoint_step(const fs::path& dir) {
-  std::error_code ec;
-  std::int64_t best = -1;
-  if (!fs::is_directory(dir / "checkpoints", ec)) return best;
-  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec)) {
-    const std::string f = e.path().filename().string();
-    if (e.path().extension() != ".ckpt" || f.rfind("step-", 0) != 0) continue;
-    try {
-      best = std::max<std::int64_t>(best, std::stoll(f.substr(5)));
-    } catch (const std::exception&) {
-    }
-  }
-  return best;
 }
 
 // Last t/t* in a run folder's energy.csv (its last complete row); NaN if none.
@@ -613,7 +593,7 @@ int sweep_command(const std::string& spec_path, const Options& o) {
     for (const auto& e : fs::directory_iterator(fs::path(r) / "points", ec)) dirs.push_back(e.path());
     std::sort(dirs.begin(), dirs.end());
     for (const fs::path& d : dirs) {
-      if (summary_steps(d) < 0 || !has_checkpoint(d)) continue;
+      if (summary_end(d).steps < 0 || !has_checkpoint(d)) continue;
       try {
         reusable.emplace(io::write_case_yaml(without_end(io::read_case((d / "case.resolved.yaml").string()))), d);
       } catch (const InputError&) {
@@ -665,7 +645,7 @@ int sweep_command(const std::string& spec_path, const Options& o) {
         changed.push_back(fmt::format("{}: holds another case ({})", have_dir.string(), diff));
         continue;
       }
-      const std::int64_t done = summary_steps(have_dir);
+      const std::int64_t done = summary_end(have_dir).steps;
       const bool same_end = c.time.end_tstar == have.time.end_tstar && c.time.end_time == have.time.end_time &&
                             c.time.steps == have.time.steps;
       if (done >= pl.target_steps) {
@@ -683,7 +663,7 @@ int sweep_command(const std::string& spec_path, const Options& o) {
         pl.action = Action::resume;
         // a point continued past its case's end (until_plateau) and stopped there without its
         // summary: finished where its checkpoint is, then judged as a finished point
-        if (same_end && newest_checkpoint_step(have_dir) >= pl.target_steps) pl.extra = {"--steps", "0"};
+        if (same_end && io::newest_checkpoint_step(have_dir) >= pl.target_steps) pl.extra = {"--steps", "0"};
         else if (!same_end) {
           if (d.t_star <= 0)
             throw InputError(fmt::format("{}: point '{}': the end of its run changed, and its case has no t* (no swirl "
@@ -807,8 +787,9 @@ int sweep_command(const std::string& spec_path, const Options& o) {
       Plan& p = plans[it->plan];
       const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
-      const bool shortened = code == 0 && summary_shortened(p.dir);
-      if (code == 0 && (summary_steps(p.dir) >= p.target_steps || shortened)) {
+      const SummaryEnd end = code == 0 ? summary_end(p.dir) : SummaryEnd{};
+      const bool shortened = end.shortened;
+      if (code == 0 && (end.steps >= p.target_steps || shortened)) {
         p.status = "finished";
         if (spec.until_plateau.on && p.t_star > 0 && !g_stop && !shortened) {
           const analysis::EnergySeries es = analysis::read_energy((p.dir / "energy.csv").string());
