@@ -5,11 +5,11 @@
 #   tools/studies/reproduction/run.sh full_height --mpi 2 -j 1
 name: full-height
 axes:
+  - {key: domain.z_boundary, name: z, values: [periodic, walls]}
   - key: case
     values:
       - ../../../cases/body-force/nsp-nsw/full.yaml
       - ../../../cases/body-force/sp-sw/full.yaml
-  - {key: domain.z_boundary, name: z, values: [periodic, walls]}
 set: {time.end_tstar: 150}
 reference: {case: nsp-nsw-full}
 k_star_at: [36, 48, 60, 80, 100, 150]

@@ -61,7 +61,25 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 NAN = float("nan")
 
 STUDIES = ["seed_spread", "tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step",
-           "fully_developed"]
+           "fully_developed", "full_height"]
+# the full-height study's cases and the slice regime each is set against
+FULL_CASES = {"nsp-nsw-full": "NSP–NSW", "sp-sw-full": "SP–SW"}
+FULL_METRICS = [
+    ("first_max_t_over_tstar", "t/t* of the first maximum of K", "final"),
+    ("k_star_at_36", "K* at t/t* = 36", "final"),
+    ("k_star_at_48", "K* at t/t* = 48", "final"),
+    ("k_star_at_60", "K* at t/t* = 60", "final"),
+    ("k_star_at_80", "K* at t/t* = 80", "final"),
+    ("k_star_at_100", "K* at t/t* = 100", "final"),
+    ("k_star_at_150", "K* at t/t* = 150", "final"),
+    ("layer.layers_h90", "layers (h90) at t/t* = 100", "t100"),
+    ("layer.peak_solid_fraction", "peak solid fraction at t/t* = 100", "t100"),
+    ("layer.first_layer_void_fraction", "void fraction of the first layer at t/t* = 100", "t100"),
+    ("regions.share_body_force_region", "share in the body-force region at t/t* = 100", "t100"),
+    ("clusters.largest_cluster", "largest cluster (particles) at t/t* = 100", "t100"),
+    ("layer.layers_h90", "layers (h90) at t/t* = 150", "final"),
+    ("regions.share_body_force_region", "share in the body-force region at t/t* = 150", "final"),
+]
 REGIME_OF_CASE = {"nsp-nsw-slice": "NSP–NSW", "nsp-sw-slice": "NSP–SW", "sp-nsw-slice": "SP–NSW",
                   "sp-sw-slice": "SP–SW"}
 REGIMES = ["NSP–NSW", "NSP–SW", "SP–NSW", "SP–SW"]
@@ -1315,6 +1333,122 @@ def readings_section(studies, out):
             out.append("")
 
 
+def full_height_section(fh, ss, results_dir, out):
+    """The study's own case (60,500 particles, 10 mm) against the slices' seed spread: every metric of a full
+    run set against mean ± 2σ of the three slice seeds, and the K*(t) curves in one figure."""
+    out.append("## Full height: the study's own case against the slice\n")
+    out.append("The full case (60,500 particles in the study's 10 mm height, periodic in z as shipped, and with "
+               "plane walls of the particle–wall material at both bases) against the slice (6,050 particles, "
+               "1 mm, periodic): a full run's value is **inside** the slices' spread when it is within 2σ of the "
+               "three slice seeds' mean (seed_spread), else **outside** (Δ = full − slice mean). K* of a full "
+               "run is over the largest K of the full NSP–NSW run with the same z boundary. Figure: "
+               "`full_height/k_star_full_vs_slice.png` (the slices' mean ± 2σ band and the full runs).\n")
+    if fh is None or fh.kind == "absent":
+        out.append("not run yet (`tools/studies/reproduction/run.sh full_height --mpi 2 -j 1`)\n")
+        return
+    fin = [p for p in fh.points if p.finished]
+    states = "; ".join(f"{p.name}: {'finished' if p.finished else p.state}" for p in fh.points)
+    out.append(f"{len(fin)} of {fh.total} points finished ({relpath(fh.folder)}; {states}).\n")
+    zs = []
+    for p in fh.points:
+        z = p.values.get("z", "")
+        if z not in zs:
+            zs.append(z)
+    for case, regime in FULL_CASES.items():
+        mine = [p for p in fin if p.case == case]
+        if not mine:
+            continue
+        out.append(f"| {regime}: metric | slice (seed_spread) | " + " | ".join(f"full, z = {z}" for z in zs) + " |")
+        out.append("|---|---|" + "---|" * len(zs))
+        for key, desc, state in FULL_METRICS:
+            if ss is not None:
+                sl = seed_stats(ss, key, state)[regime]
+            else:
+                sl = Stat([])
+            cells = [sl.text()]
+            for z in zs:
+                p = next((q for q in mine if q.values.get("z") == z), None)
+                v = NAN
+                if p is not None:
+                    v = (p.m100 if state == "t100" else p.m).get(key, NAN)
+                if not finite(v):
+                    cells.append("—" if p is None or state != "t100" or not p.m100_note else p.m100_note)
+                    continue
+                if sl.n < 2:
+                    cells.append(f"{g(v)} (no slice spread yet)")
+                    continue
+                d, lim = v - sl.mean, 2 * sl.std
+                inside = abs(d) <= lim
+                cells.append(f"{g(v)}; {'**inside**' if inside else '**outside**'} (Δ = {g(d, 3)}, 2σ = {g(lim, 2)})")
+            out.append(f"| {desc} | " + " | ".join(cells) + " |")
+        out.append("")
+    full_height_figure(fh, ss, os.path.join(results_dir, "full_height", "k_star_full_vs_slice.png"))
+
+
+def k_star_curve(p, kref):
+    e = p.energy()
+    if e is None or not len(e["t"]) or not finite(kref) or kref <= 0:
+        return None
+    return e["t"], e["k"] / kref
+
+
+def full_height_figure(fh, ss, path):
+    """K*(t): the slices' mean ± 2σ band of each regime and the full runs (finished, or running with K* over
+    the largest K of their reference so far)."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        warn("matplotlib missing: no full-height figure")
+        return
+    grid = np.linspace(0.0, 150.0, 1501)
+    fig, axes = plt.subplots(1, len(FULL_CASES), figsize=(6 * len(FULL_CASES), 4.2), sharey=True)
+    by_values = {tuple(sorted(p.values.items())): p for p in fh.points}
+    for ax, (case, regime) in zip(np.atleast_1d(axes), FULL_CASES.items()):
+        if ss is not None:
+            curves = []
+            for p in ss.points:
+                if p.finished and p.regime == regime and p.dir:
+                    c = k_star_curve(p, p.m.get("k_ref", NAN))
+                    if c is not None:
+                        curves.append(np.interp(grid, c[0], c[1], right=np.nan))
+            if len(curves) >= 2:
+                a = np.array(curves)
+                a = a[:, ~np.isnan(a).any(axis=0)]
+                g_ok = grid[: a.shape[1]]
+                m, sd = a.mean(axis=0), a.std(axis=0, ddof=1)
+                ax.fill_between(g_ok, m - 2 * sd, m + 2 * sd, color="0.75", label=f"slice, mean ± 2σ ({len(curves)} seeds)")
+                ax.plot(g_ok, m, color="0.35", lw=1)
+        for p in fh.points:
+            if p.case != case or not p.dir:
+                continue
+            kref = p.m.get("k_ref", NAN) if p.finished else NAN
+            label = f"full, z = {p.values.get('z', '')}"
+            if not finite(kref):
+                want = dict(p.values)
+                want.update(fh.spec["reference"] if fh.spec else {"case": "nsp-nsw-full"})
+                ref = by_values.get(tuple(sorted(want.items())))
+                e = ref.energy() if ref is not None and ref.dir else None
+                if e is None or not len(e["k"]):
+                    continue
+                kref = float(np.max(e["k"]))
+                label += f" (running, to t/t* = {g(float(p.energy()['t'][-1]) if p.energy() else NAN, 3)})"
+            c = k_star_curve(p, kref)
+            if c is not None:
+                ax.plot(c[0], c[1], lw=1.2, label=label)
+        ax.set_title(regime)
+        ax.set_xlabel("t/t*")
+        ax.set_xlim(0, 150)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    np.atleast_1d(axes)[0].set_ylabel("K* = K / K_ref")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def rotational_section(ss, out):
     out.append("## Rotational energy\n")
     out.append("K* of the total kinetic energy (translational + rotational, normalised by the largest total K of "
@@ -1467,6 +1601,12 @@ def main():
                 else:
                     t100_from_results(st, keep)
                 pre_impact_identity(st)
+            if name == "full_height":
+                keep = os.path.join(results_dir, "full_height", "analysis_t100")
+                if st.kind == "runs":
+                    analyze_t100(st, analyzer, keep)
+                else:
+                    t100_from_results(st, keep)
     finally:
         analyzer.close()
 
@@ -1536,6 +1676,7 @@ def main():
     out.append("Verdicts: " + ", ".join(f"{k}: {n}" for k, n in sorted(counts.items(), key=lambda kv: -kv[1])) + ".\n")
 
     readings_section(studies, out)
+    full_height_section(studies.get("full_height"), ss, results_dir, out)
     rotational_section(ss, out)
     runtimes_section(studies, out)
     out.append(RULES)
