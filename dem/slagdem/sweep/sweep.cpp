@@ -845,12 +845,12 @@ int sweep_command(const std::string& spec_path, const Options& o) {
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
-  if (g_stop) {
-    for (Plan& p : plans)
-      if (p.status.empty()) p.status = "not run";
-    std::cerr << fmt::format("sweep: stopped by signal {}; run the same command again to continue\n", int(g_stop));
-    return 128 + g_stop;
-  }
+  // stopped by a signal: sweep.csv and sweep.json still say where every point is (without figures);
+  // a second signal ends the program at once (the files are replaced whole or not at all)
+  const int stopped = g_stop;
+  if (stopped != 0)
+    std::cerr << fmt::format("sweep: stopped by signal {}; writing sweep.csv of the points so far (no figures)\n",
+                             stopped);
 
   // ---------------------------------------------------------------- analysis and sweep.csv
   std::vector<analysis::EnergySeries> energy(plans.size());
@@ -950,6 +950,11 @@ int sweep_command(const std::string& spec_path, const Options& o) {
                       {"points", jpoints}};
   io::write_file_atomic(out / "sweep.json", j.dump(1) + "\n");
 
+  if (stopped != 0) {
+    std::cerr << fmt::format("sweep: {} and sweep.json written; run the same command again to continue\n",
+                             (out / "sweep.csv").string());
+    return 128 + stopped;
+  }
   int status = failed > 0 ? 1 : 0;
   if (o.plots) {
     const std::string tools = analysis::tools_dir();
