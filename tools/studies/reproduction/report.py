@@ -132,6 +132,7 @@ NOT_EQ_AT = 100.0                                # statement 4a: NSP-NSW and SP-
 SETTLE_END = 2000.0                              # statement 4a: SP-NSW not settled at t/t* = 2000
 SINGLE_LAYER_MAX = 1.5                           # statement 4c: a single adhered layer
 LAST_WINDOW = 50.0                               # statement 4b without a plateau: mean K* of the last 50 t*
+CONFIRM_PLATEAU = 100.0                          # a plateau is established once it has held 100 t* (until_plateau)
 
 
 def warn(msg):
@@ -1150,6 +1151,23 @@ def statements(ss, fd, layer_state, rows):
         rows.add(sid, f"{r} is not yet in equilibrium at t/t* ≈ 100",
                  f"{fd_text(r)}; {ss_plateau_text(r)}; runs without a plateau starting by t/t* = 100: "
                  f"{len(ok)} of {len(runs)}", v, [(r, "runs with no plateau by t/t* = 100", len(ok), NAN, len(runs))])
+    # 4a-v-i: the latest start of a plateau of the four (no plateau counts as later than any)
+    starts = {}
+    for r in REGIMES:
+        qr = fd_plateau(r)
+        if qr is not None and finite(qr[0]):
+            starts[r] = qr[1] if qr[0] == 1 else math.inf
+    if len(starts) < len(REGIMES):
+        v = f"not measured yet (needs the four fully_developed runs{fd_note})"
+    else:
+        later = [r for r in REGIMES if r != "SP–NSW" and starts[r] >= starts["SP–NSW"]]
+        v = "agrees (one seed)" if not later else "disagrees (one seed)"
+    txt = "; ".join(f"{r}: " + ("no plateau" if starts.get(r) == math.inf else
+                               f"plateau from t/t* = {g(starts[r])}" if r in starts else "—") for r in REGIMES)
+    rows.add("4a-v-i", "SP–NSW takes longest of the four to settle", f"fully_developed (seed 1): {txt}", v,
+             [("SP–NSW", "plateau start t/t* (fully_developed)", starts.get("SP–NSW", NAN), NAN,
+               1 if "SP–NSW" in starts else 0)])
+
     q = fd_plateau("SP–NSW")
     if q is None:
         v = f"not measured yet (needs the fully_developed run of SP–NSW to t/t* = 2000{fd_note})"
@@ -1157,17 +1175,19 @@ def statements(ss, fd, layer_state, rows):
         v = "not measured yet (needs `slagdem analyze` of the fully_developed run of SP–NSW)"
     else:
         reached, t0, tend = q
-        if reached == 1:
+        if reached == 1 and finite(t0) and finite(tend) and tend - t0 < CONFIRM_PLATEAU:
+            v = (f"undecided (one seed): a plateau from t/t* = {g(t0)}, held {g(tend - t0, 3)} t* of the "
+                 f"{CONFIRM_PLATEAU:g} t* that confirm one")
+        elif reached == 1:
             v = "disagrees (one seed)"
         elif finite(tend) and tend >= SETTLE_END * (1 - 1e-3):
             v = "agrees (one seed)"
         else:
             v = f"not measured yet (needs SP–NSW to t/t* = 2000; the run ends at {g(tend)})"
     others = "; ".join(f"{r}: {fd_text(r).split(': ', 1)[-1]}" for r in REGIMES if r != "SP–NSW")
-    rows.add("4a-v", "SP–NSW takes longest: not settled at t/t* = 2000",
+    rows.add("4a-v-ii", "SP–NSW is not settled at t/t* = 2000",
              fd_text("SP–NSW") + ("" if fd_absent else f"; others: {others}"), v,
              [("SP–NSW", "equilibrium.plateau_reached (fully_developed)", q[0] if q else NAN, NAN, 1 if q else 0)])
-
     # 4b -- the two levels of the equilibrium K*
     def fd_level(r):
         p = fdp.get(r)
@@ -1537,8 +1557,10 @@ yet (needs ≥ 2 finished seeds ...)" while fewer than two seeds of a group are 
   5 %; t_eq its start; it reads the whole energy.csv). 4a-i/ii (sticky walls) agree if the fully_developed
   run has a plateau from t/t* ≤ {EQ_STICKY_WALL_BY:g}, else disagree. 4a-iii/iv (NSP–NSW, SP–NSW) agree if no
   run (seed_spread seeds to t/t* = 150; for seed 1 the fully_developed run when finished) has a plateau
-  starting at t/t* ≤ {NOT_EQ_AT:g}, disagree if every run has one, "mixed" otherwise. 4a-v agrees if the
-  SP–NSW fully_developed run reaches t/t* = {SETTLE_END:g} with no plateau, disagrees if it has one. A
+  starting at t/t* ≤ {NOT_EQ_AT:g}, disagree if every run has one, "mixed" otherwise. 4a-v-i agrees if the
+  SP–NSW fully_developed run's plateau starts later than those of the other three (no plateau: later than any).
+  4a-v-ii agrees if the SP–NSW fully_developed run reaches t/t* = {SETTLE_END:g} with no plateau, disagrees if it
+  has one that has held {CONFIRM_PLATEAU:g} t* by its end, and is undecided for a plateau held less long. A
   fully_developed point counts as finished once its plateau began {100:g} t* before its end or it reached
   t/t* = 2000 (the sweep's until_plateau rule).
 - **Fully developed levels and shapes (4b, 4c):** one seed, so only the sign or threshold is tested
