@@ -1469,6 +1469,155 @@ def full_height_figure(fh, ss, path):
     plt.close(fig)
 
 
+# The statements slagdem disagrees with, each with a quantity the reading sweeps measure (per seed, from
+# a point's final state at t/t* = 150 or its K(t)), the study's side of it, and the readings that could
+# still move it. kind: "near" (the study gives a value: reached if |mean - value| <= tol + 2 sigma),
+# "below"/"above" (the study gives a sign: reached if the mean is beyond 0 by 2 sigma).
+DISAGREEMENTS = [
+    ("1a", "first maximum of K at t/t* ≈ 36", [("NSP–NSW", "first_max_t_over_tstar", 1)], "near", 36.0,
+     TOL_FIRST_MAX, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+    ("2a", "NSP–NSW: the first maximum is below the overall one (K* of the first maximum < 1)",
+     [("NSP–NSW", "first_max_k_star", 1)], "below", 1.0, 0.0,
+     ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+    ("2b", "NSP–NSW: the overall maximum of K at t/t* ≈ 48", [("NSP–NSW", "k_max_t_over_tstar", 1)], "near", 48.0,
+     TOL_K_MAX, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+    ("3a-ii", "a looser layer on the sticky wall: peak solid fraction NSP–SW − NSP–NSW < 0 (at t/t* = 150 here)",
+     [("NSP–SW", "layer.peak_solid_fraction", 1), ("NSP–NSW", "layer.peak_solid_fraction", -1)], "below", 0.0,
+     0.0, ["tangential_ratio", "insertion", "cohesion", "rolling", "time_step"]),
+    ("3b-v", "SP–NSW deposits most uniformly: its azimuthal cv − SP–SW's < 0 (SP–SW: the next of the shipped "
+     "case; at t/t* = 150 here)", [("SP–NSW", "layer.azimuthal_cv", 1), ("SP–SW", "layer.azimuthal_cv", -1)],
+     "below", 0.0, 0.0, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling"]),
+    ("4c-i", "NSP–NSW builds a thicker layer than NSP–SW: layers (h90) NSP–NSW − NSP–SW > 0 (at t/t* = 150 "
+     "here; the study's statement is of the fully developed state)",
+     [("NSP–NSW", "layer.layers_h90", 1), ("NSP–SW", "layer.layers_h90", -1)], "above", 0.0, 0.0,
+     ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step"]),
+]
+# what a reading study changes (for the 'remains' lists)
+READING_NAMES = {"tangential_ratio": "the tangential ratio a", "insertion": "the insertion radius",
+                 "wall_rolling": "the non-sticky wall's rolling friction", "cohesion": "the cohesion area",
+                 "rolling": "the sticky walls' rolling model", "time_step": "the time step"}
+
+
+def quantity_stat(points, parts):
+    """Stat over seeds of sum(sign * metric of regime), the regimes of one seed paired."""
+    by_seed = {}
+    for p in points:
+        by_seed.setdefault(p.seed, {})[p.regime] = p
+    vals, seeds = [], []
+    for sd in sorted(by_seed, key=fnum):
+        have = by_seed[sd]
+        if not all(r in have for r, _, _ in parts):
+            continue
+        vals.append(sum(sign * have[r].m.get(key, NAN) for r, key, sign in parts))
+        seeds.append(sd)
+    return Stat(vals, seeds)
+
+
+def reached_text(s, kind, target, tol):
+    if s.n == 0:
+        return "—"
+    spread = 2 * s.std if s.n >= 2 else 0.0
+    if kind == "near":
+        ok = abs(s.mean - target) <= tol + spread
+    elif kind == "below":
+        ok = s.mean < target - spread
+    else:
+        ok = s.mean > target + spread
+    return "the study's side" + (" (one seed)" if s.n < 2 else "") if ok else "not the study's side"
+
+
+def disagreements_section(studies, rows, out):
+    """For every statement slagdem disagrees with: each reading's value of the statement's quantity against
+    the shipped case's, whether it moves it beyond the spread and whether it reaches the study's side, and
+    the readings not run yet."""
+    out.append("## Disagreements: what was ruled out and what remains\n")
+    out.append("For each statement the shipped slices disagree with, the quantity behind it in every reading study "
+               "that has finished points (mean ± sample std over seeds; the regimes of one seed paired), set against "
+               "the shipped value of the same study: **moves it** when |Δ| > 2·sqrt(σ₁² + σ₂²) (n ≥ 2 each), and "
+               "whether the mean is on the study's side (for a value: within its tolerance + 2σ; for a sign: "
+               "beyond 0 by 2σ). A reading that neither moves the quantity toward the study beyond the spread "
+               "nor reaches its side is **ruled out** as the cause (for the values tried). The readings are at "
+               "t/t* = 150, so the fully developed statements are tested there at their earlier state.\n")
+    any_row = False
+    for sid, claim, parts, kind, target, tol, relevant in DISAGREEMENTS:
+        # (a statement given per regime, as 1a: its first row that disagrees)
+        vs = [v for rid, _, _, v in rows.md if rid == sid or rid.startswith(sid + " ")]
+        v = next((x for x in vs if x.startswith("disagrees") or x.startswith("opposite")), vs[0] if vs else "")
+        if not v.startswith("disagrees") and not v.startswith("opposite"):
+            continue
+        any_row = True
+        out.append(f"### {sid}: {claim}\n")
+        out.append(f"Verdict on the shipped slices: {v}.\n")
+        out.append("| study | value | quantity | Δ against the shipped value | on the study's side | cause? |")
+        out.append("|---|---|---|---|---|---|")
+        run, notrun = [], []
+        ship_on_side = False
+        for name in relevant:
+            st = studies.get(name)
+            fin = [p for p in st.points if p.finished] if st is not None and st.kind != "absent" else []
+            if not fin:
+                notrun.append(READING_NAMES[name] + f" (`{name}`: not run yet)")
+                continue
+            axis, shipped, _ = READINGS[name]
+            labels = []
+            for p in st.points:
+                lab = p.values.get(axis)
+                if lab is not None and lab not in labels:
+                    labels.append(lab)
+            ship = next((lab for lab in labels if same_label(lab, shipped)), None)
+            s0 = quantity_stat([p for p in fin if same_label(p.values.get(axis), ship)], parts) if ship else Stat([])
+            others = [lab for lab in labels if lab != ship]
+            have = {p.regime for p in st.points}
+            need = [r for r, _, _ in parts if r not in have]
+            if need:
+                continue  # (the sweep does not run a regime the quantity needs)
+            if s0.n == 0 or not others:
+                notrun.append(READING_NAMES[name] + f" (`{name}`: no finished seed of the shipped value yet)")
+                continue
+            ship_side = reached_text(s0, kind, target, tol)
+            ship_on_side = ship_on_side or ship_side.startswith("the study's side")
+            out.append(f"| {name} | {axis} = {ship} (shipped) | {s0.text()} | | {ship_side} | |")
+            for lab in others:
+                s1 = quantity_stat([p for p in fin if same_label(p.values.get(axis), lab)], parts)
+                if s1.n == 0:
+                    out.append(f"| {name} | {axis} = {lab} | no seed with every regime of it finished and analysed | | | |")
+                    continue
+                d = s1.mean - s0.mean
+                toward = (abs(s1.mean - target) < abs(s0.mean - target)) if kind == "near" else (
+                    d < 0 if kind == "below" else d > 0)
+                if s0.n >= 2 and s1.n >= 2:
+                    two_sigma = 2 * math.hypot(s0.std, s1.std)
+                    moved = abs(d) > two_sigma
+                    dtxt = f"{g(d, 3)} (2σ = {g(two_sigma, 2)}): " + ("**moves it**" if moved else "within the spread")
+                else:
+                    moved = None
+                    dtxt = f"{g(d, 3)} (no spread yet: n < 2)"
+                side = reached_text(s1, kind, target, tol)
+                if ship_side.startswith("the study's side"):
+                    cause = "— (the shipped value is on the study's side here too)"
+                elif side.startswith("the study's side"):
+                    cause = "could be (reaches the study's side)"
+                elif moved and toward:
+                    cause = "partly (toward the study, not reaching it)"
+                elif moved is None:
+                    cause = "open (one seed; " + ("unchanged" if d == 0 else "toward the study" if toward
+                                                  else "away from the study") + ")"
+                else:
+                    cause = "**ruled out**" + ("" if toward else " (moves it away)" if moved else "")
+                out.append(f"| {name} | {axis} = {lab} | {s1.text()} | {dtxt} | {side} | {cause} |")
+            run.append(name)
+        out.append("")
+        if ship_on_side:
+            out.append("Here the shipped case itself is on the study's side at t/t* = 150: the disagreement is one "
+                       "of when (the statement is of t/t* = 100), which readings measured at 150 cannot test.\n")
+        if notrun:
+            out.append("Remains: " + "; ".join(notrun) + ".\n")
+        else:
+            out.append("Every reading study listed for it has finished points.\n")
+    if not any_row:
+        out.append("No statement the shipped slices disagree with (or no seed_spread data yet).\n")
+
+
 def rotational_section(ss, out):
     out.append("## Rotational energy\n")
     out.append("K* of the total kinetic energy (translational + rotational, normalised by the largest total K of "
@@ -1698,6 +1847,7 @@ def main():
     out.append("Verdicts: " + ", ".join(f"{k}: {n}" for k, n in sorted(counts.items(), key=lambda kv: -kv[1])) + ".\n")
 
     readings_section(studies, out)
+    disagreements_section(studies, rows, out)
     full_height_section(studies.get("full_height"), ss, results_dir, out)
     rotational_section(ss, out)
     runtimes_section(studies, out)
