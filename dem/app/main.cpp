@@ -201,6 +201,9 @@ int slagdem_main(int argc, char** argv) {
   swc->add_option("-j,--jobs", sw.jobs, "points at a time (default: the number of cores / --mpi)")->check(kPositiveInt);
   swc->add_option("--mpi", sw.mpi, "processes per point (mpirun -np K; $MPIRUN names the launcher)")->check(kPositiveInt);
   swc->add_flag("--dry-run", sw.dry_run, "list the points and what would be done; run nothing");
+  swc->add_flag("--table", sw.table_only,
+                "write sweep.csv, sweep.json and the figures of the points as they are (finished, stopped, not run); "
+                "run nothing");
   swc->add_option("--reuse", sw.reuse, "another sweep folder: its finished points of the same case (name and end aside) are copied in (repeatable)");
   swc->add_flag("--no-plots", sw_no_plots, "write sweep.csv without figures");
   swc->add_flag("--quiet,-q", sw.quiet, "no progress messages");

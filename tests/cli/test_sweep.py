@@ -1,5 +1,5 @@
 """Tests of `slagdem sweep`: point names and order, sweep.csv against the runs' own files, resuming
-after a stop (bitwise the uninterrupted run; the stopped sweep's sweep.csv says so), continuing to a later end, refusal of a changed point,
+after a stop (bitwise the uninterrupted run; the stopped sweep's sweep.csv says so, as `--table` does), continuing to a later end, refusal of a changed point,
 and the error discipline of the sweep file (exit 2, file:line:column and key, nothing written).
 
 Run by CTest as /usr/bin/python3 -m unittest -v test_sweep with SLAGDEM and SLAGDEM_SOURCE set.
@@ -160,6 +160,14 @@ zip: [[case, e_w]]
         table = rows(os.path.join(out, "sweep.csv"))
         self.assertEqual([(t["point"], t["status"]) for t in table], [("seed=1_a=2.29", "stopped")])
         self.assertEqual([q["status"] for q in json.load(open(os.path.join(out, "sweep.json")))["points"]], ["stopped"])
+        # --table writes the same table again and runs nothing
+        os.remove(os.path.join(out, "sweep.csv"))
+        before = digest(point)
+        r = run("sweep", spec, "--out", out, "--no-plots", "--table")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual([(t["point"], t["status"]) for t in rows(os.path.join(out, "sweep.csv"))],
+                         [("seed=1_a=2.29", "stopped")])
+        self.assertEqual(digest(point), before, "--table changed the point")
         r = run("sweep", spec, "--out", out, "--no-plots")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("resume", r.stdout)

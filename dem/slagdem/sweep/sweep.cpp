@@ -700,7 +700,7 @@ int sweep_command(const std::string& spec_path, const Options& o) {
   fs::create_directories(out / "points");
   const io::FolderLock lock(out, "sweep folder");  // one sweep per folder
   for (const Plan& p : plans) {
-    if (p.copy_from.empty()) continue;
+    if (p.copy_from.empty() || o.table_only) continue;
     const fs::path tmp = out / "points" / ("." + p.point.name + ".copy");
     fs::remove_all(tmp);
     fs::copy(p.copy_from, tmp, fs::copy_options::recursive);
@@ -738,6 +738,11 @@ int sweep_command(const std::string& spec_path, const Options& o) {
   std::size_t failed = 0;
   for (Plan& p : plans)
     if (p.action == Action::keep) p.status = "finished";
+  if (o.table_only) {  // the table of the points as they are
+    for (Plan& p : plans)
+      if (p.action != Action::keep) p.status = p.action == Action::resume ? "stopped" : "not run";
+    queue.clear();
+  }
   auto last_report = std::chrono::steady_clock::now();
   bool forwarded = false;
   while (true) {

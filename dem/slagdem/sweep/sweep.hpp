@@ -74,6 +74,7 @@ struct Options {
   bool quiet = false;
   bool plots = true;
   bool dry_run = false;   // list the points and what would be done, run nothing
+  bool table_only = false;  // sweep.csv, sweep.json and the figures of the points as they are; run nothing
   std::vector<std::string> reuse;  // sweep folders whose finished points of the same case are copied in
   analysis::Options analysis;
   analysis::EquilibriumOptions equilibrium;
