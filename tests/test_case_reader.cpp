@@ -352,7 +352,7 @@ TEST(CaseErrors, UnknownModelAndEnumNamesListTheValidOnes) {
       {9, "models: {tangential: none}", "models.tangential", "valid: history"},
       {9, "models: {cohesion: jkr}", "models.cohesion", "valid: none, sjkr, paper_eq9"},
       {2, "domain: {z_boundary: open}", "domain.z_boundary", "valid: periodic, walls"},
-      {14, "  insertion: {type: grid}", "particles.insertion.type", "valid: random_cylinder, file"},
+      {14, "  insertion: {type: grid}", "particles.insertion.type", "valid: random_cylinder, lattice, file"},
       {15, "body_force: {type: vortex}", "body_force.type", "valid: swirl, none"},
   };
   for (const auto& r : rows) {

@@ -1,6 +1,7 @@
 // Random insertion in a cylinder (insert_random_cylinder): exact count, no overlap (periodic
 // minimum image in z), inside R_ins, reproducible from the seed, the study's 60,500 particles, and
-// the error that says how many fit.
+// the error that says how many fit. The ordered start (insert_lattice_cylinder): the same checks,
+// evenly spaced layers with equal shares, one in-plane spacing, an even fill of the cylinder.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -184,6 +185,83 @@ TEST(Insertion, ImpossibleCountSaysHowManyFit) {
   // the region too small for one sphere
   Case tiny = insertion_case(1, 0.5 * kRadius, 0.001, 1);
   EXPECT_THROW((void)insert_random_cylinder(tiny), InsertionError);
+}
+
+// The ordered start on the slice (6,050 in R_ins = 5 mm, 1 mm) and the full case (60,500, 10 mm),
+// periodic and with walls: exact count, no overlap, inside R_ins and the z range; nz layers evenly
+// spaced holding n / nz each (+1); every particle's nearest neighbour in its layer at one spacing s;
+// the cylinder filled evenly (half of the particles inside (R_ins - R) / sqrt 2, the outermost within
+// two spacings of R_ins - R).
+TEST(Insertion, LatticeOrderedEvenFill) {
+  for (const auto& [n, h] : {std::pair{6050, 0.001}, std::pair{60500, 0.01}})
+    for (const ZBoundary zb : {ZBoundary::periodic, ZBoundary::walls}) {
+      SCOPED_TRACE(std::to_string(n) + (zb == ZBoundary::periodic ? " periodic" : " walls"));
+      const Case c = insertion_case(n, 0.005, h, 3, zb);
+      const Particles p = insert_lattice_cylinder(c);
+      check_inserted(p, c);
+      std::vector<double> zs(p.x.size());
+      for (std::size_t i = 0; i < p.size(); ++i) zs[i] = p.x[i].z();
+      std::sort(zs.begin(), zs.end());
+      zs.erase(std::unique(zs.begin(), zs.end()), zs.end());
+      ASSERT_GE(zs.size(), 2u);
+      const double dz = zs[1] - zs[0];
+      EXPECT_GE(dz, 2.0 * kRadius);
+      for (std::size_t k = 1; k < zs.size(); ++k) EXPECT_NEAR(zs[k] - zs[k - 1], dz, 1e-12 * h);
+      if (zb == ZBoundary::periodic) EXPECT_NEAR(dz * static_cast<double>(zs.size()), h, 1e-12 * h);
+      // equal shares per layer; one nearest-neighbour spacing within each layer
+      std::vector<std::vector<std::size_t>> layer(zs.size());
+      for (std::size_t i = 0; i < p.size(); ++i)
+        layer[static_cast<std::size_t>(std::lower_bound(zs.begin(), zs.end(), p.x[i].z()) - zs.begin())].push_back(i);
+      std::size_t lo = p.size(), hi = 0;
+      for (const auto& l : layer) lo = std::min(lo, l.size()), hi = std::max(hi, l.size());
+      EXPECT_LE(hi - lo, 1u);
+      double smin = 1e300, smax = 0.0;
+      for (const std::size_t i : layer[0]) {
+        double nearest = 1e300;
+        for (const std::size_t j : layer[0])
+          if (j != i) nearest = std::min(nearest, (p.x[i] - p.x[j]).norm());
+        smin = std::min(smin, nearest), smax = std::max(smax, nearest);
+      }
+      EXPECT_GE(smin, 2.0 * kRadius);
+      EXPECT_NEAR(smax / smin, 1.0, 1e-9);
+      // an even fill of the disc of centres
+      const double rc = 0.005 - kRadius;
+      std::size_t inner = 0;
+      double outer = 0.0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double rho = std::hypot(p.x[i].x(), p.x[i].y());
+        inner += rho < rc / std::sqrt(2.0);
+        outer = std::max(outer, rho);
+      }
+      EXPECT_NEAR(static_cast<double>(inner) / static_cast<double>(p.size()), 0.5, 0.02);
+      EXPECT_GT(outer, rc - 2.0 * smin);
+    }
+}
+
+// The seed turns and shifts the lattice: the same seed, the same start; another, another.
+TEST(Insertion, LatticeFromTheSeed) {
+  const Particles a = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 7));
+  const Particles b = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 7));
+  const Particles d = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 8));
+  ASSERT_EQ(a.size(), 2000u);
+  ASSERT_EQ(d.size(), 2000u);
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.x[i], b.x[i]) << i;
+    same += (a.x[i] == d.x[i]);
+  }
+  EXPECT_EQ(same, 0u);
+}
+
+// More particles than a lattice at contact spacing holds: InsertionError naming the way out.
+TEST(Insertion, LatticeTooManyIsAnError) {
+  const Case c = insertion_case(5000, 0.002, 0.001, 3);  // 167 % of the volume
+  try {
+    (void)insert_lattice_cylinder(c);
+    FAIL() << "no InsertionError";
+  } catch (const InsertionError& e) {
+    EXPECT_NE(std::string(e.what()).find("a lattice start of 5000 particles does not fit"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

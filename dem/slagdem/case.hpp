@@ -46,12 +46,12 @@ struct Models {
   std::string cohesion = "sjkr";
 };
 
-enum class InsertionType { random_cylinder, file };
+enum class InsertionType { random_cylinder, lattice, file };
 
 struct Insertion {
   InsertionType type = InsertionType::random_cylinder;
-  double radius = 0.005;       // m, random_cylinder: insertion cylinder radius R_ins
-  std::uint64_t seed = 1;      // random_cylinder
+  double radius = 0.005;       // m, random_cylinder and lattice: insertion cylinder radius R_ins
+  std::uint64_t seed = 1;      // random_cylinder; lattice: its rotation and offset
   std::string path;            // file: particle CSV, resolved relative to the case file
   int max_attempts_per_particle = 1000000;  // random_cylinder: tries before giving up on one sphere
 };

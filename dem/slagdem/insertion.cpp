@@ -14,6 +14,20 @@ namespace slagdem {
 namespace {
 // uniform in [0, 1) from 53 random bits (identical on every platform, unlike std distributions)
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// particles at rest at pos, ids 1..n, of the case's radius and material
+Particles particles_at(const Case& c, const std::vector<Vec3>& pos) {
+  Particles p;
+  p.resize(pos.size(), c.domain.z_boundary == ZBoundary::periodic ? 1 : 3);
+  const int mat = c.material_index(c.particles.material);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    p.id[i] = static_cast<std::int64_t>(i + 1);
+    p.x[i] = pos[i];
+    p.radius[i] = c.particles.radius;
+    p.material[i] = mat;
+  }
+  return p;
+}
 }  // namespace
 
 Particles insert_random_cylinder(const Case& c) {
@@ -24,7 +38,6 @@ Particles insert_random_cylinder(const Case& c) {
   const double zlo = periodic ? c.domain.z_min : c.domain.z_min + r;
   const double zhi = periodic ? c.domain.z_max : c.domain.z_max - r;
   const double lz = c.domain.z_max - c.domain.z_min;
-  const int mat = c.material_index(c.particles.material);
   if (rins < 0.0 || zhi < zlo)
     throw InsertionError(fmt::format("insertion region too small for particles of radius {:g} m", r));
 
@@ -100,15 +113,83 @@ Particles insert_random_cylinder(const Case& c) {
     }
   }
 
-  Particles p;
-  p.resize(n, c.domain.z_boundary == ZBoundary::periodic ? 1 : 3);
-  for (std::size_t i = 0; i < n; ++i) {
-    p.id[i] = static_cast<std::int64_t>(i + 1);
-    p.x[i] = pos[i];
-    p.radius[i] = r;
-    p.material[i] = mat;
+  return particles_at(c, pos);
+}
+
+Particles insert_lattice_cylinder(const Case& c) {
+  const auto n = static_cast<std::size_t>(c.particles.count);
+  const double r = c.particles.radius;
+  const double rho_max = c.particles.insertion.radius - r;  // centre radius
+  const bool periodic = c.domain.z_boundary == ZBoundary::periodic;
+  const double lz = c.domain.z_max - c.domain.z_min;
+  const double d = 2.0 * r * (1.0 + 1e-12);  // (contact spacing, kept clear of round-off)
+  const double height = periodic ? lz : lz - 2.0 * r;  // of the centres' range
+  if (rho_max < 0.0 || height < 0.0 || n == 0)
+    throw InsertionError(fmt::format("insertion region too small for particles of radius {:g} m", r));
+
+  // the layers: nz from the mean spacing of n sites in the region, as many as fit at spacing >= 2R
+  const double mean_spacing = std::cbrt(pi * rho_max * rho_max * std::max(height, d) / static_cast<double>(n));
+  int nz = std::max(1, static_cast<int>(std::lround(std::max(height, d) / mean_spacing)));
+  auto layer_spacing = [&](int k) { return periodic ? lz / k : (k > 1 ? height / (k - 1) : lz); };
+  while (nz > 1 && layer_spacing(nz) < d) --nz;
+  const double h = layer_spacing(nz);
+  auto layer_z = [&](int k) {
+    if (periodic) return c.domain.z_min + (k + 0.5) * h;
+    if (nz == 1) return 0.5 * (c.domain.z_min + c.domain.z_max);
+    return k + 1 == nz ? c.domain.z_max - r : c.domain.z_min + r + k * h;  // (the top layer exactly at its bound)
+  };
+
+  // the seed's rotation (within the lattice's 60-degree symmetry) and in-plane offset (in cell units)
+  std::mt19937_64 rng(c.particles.insertion.seed);
+  const double theta = uniform01(rng) * pi / 3.0;
+  const double f1 = uniform01(rng), f2 = uniform01(rng);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const Vec3 e1(ct, st, 0.0), e2(0.5 * ct - 0.5 * std::sqrt(3.0) * st, 0.5 * st + 0.5 * std::sqrt(3.0) * ct, 0.0);
+
+  // the sites of layer k within rho_max at spacing s, nearest the axis first
+  auto sites = [&](double s, int k) {
+    const double shift = (k % 2) / 3.0;  // adjacent layers shifted by (a1 + a2) / 3
+    const double g1 = f1 + shift, g2 = f2 + shift;
+    const int m = static_cast<int>(std::ceil(rho_max / (s * 0.5 * std::sqrt(3.0)))) + 2;
+    std::vector<Vec3> out;
+    for (int i = -m; i <= m; ++i)
+      for (int j = -m; j <= m; ++j) {
+        const Vec3 q = s * ((i + g1) * e1 + (j + g2) * e2);
+        if (q.x() * q.x() + q.y() * q.y() <= rho_max * rho_max) out.push_back(q);
+      }
+    std::sort(out.begin(), out.end(), [](const Vec3& a, const Vec3& b) {
+      const double ra = a.x() * a.x() + a.y() * a.y(), rb = b.x() * b.x() + b.y() * b.y();
+      return ra != rb ? ra < rb : (a.x() != b.x() ? a.x() < b.x() : a.y() < b.y());
+    });
+    return out;
+  };
+  // layer k holds its share n / nz (the first n % nz layers one more)
+  auto share = [&](int k) { return n / static_cast<std::size_t>(nz) + (static_cast<std::size_t>(k) < n % static_cast<std::size_t>(nz) ? 1 : 0); };
+  auto fits = [&](double s) {
+    for (int k = 0; k < std::min(nz, 2); ++k)  // (the layers alternate between two site patterns)
+      if (sites(s, k).size() < share(k)) return false;
+    return true;
+  };
+  if (!fits(d)) {
+    const std::size_t most = sites(d, 0).size();
+    throw InsertionError(fmt::format(
+        "a lattice start of {} particles does not fit: {} layers of at most about {} sites each within the insertion "
+        "cylinder of radius {:g} m at the contact spacing {:g} m. Use fewer particles, a larger "
+        "particles.insertion.radius, or insertion type random_cylinder", n, nz, most, c.particles.insertion.radius, 2.0 * r));
   }
-  return p;
+  // the largest spacing that fits (bisection: more spacing, fewer sites)
+  double lo = d, hi = 2.0 * rho_max + 2.0 * d;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? lo : hi) = mid;
+  }
+  std::vector<Vec3> pos;
+  pos.reserve(n);
+  for (int k = 0; k < nz; ++k) {
+    const std::vector<Vec3> q = sites(lo, k);
+    for (std::size_t i = 0; i < share(k); ++i) pos.push_back(Vec3(q[i].x(), q[i].y(), layer_z(k)));
+  }
+  return particles_at(c, pos);
 }
 
 }  // namespace slagdem

@@ -1,4 +1,4 @@
-// Initial particles: random sequential insertion in a cylinder, or a particle CSV file.
+// Initial particles: random sequential insertion in a cylinder, an ordered lattice in it, or a particle CSV file.
 #pragma once
 
 #include <cstdint>
@@ -16,5 +16,14 @@ namespace slagdem {
 // (wholly inside it when z has walls; across the periodic boundary otherwise), reproducible
 // from c.particles.insertion.seed. Ids are 1..n.
 Particles insert_random_cylinder(const Case& c);
+
+// An ordered start: exactly c.particles.count spheres at rest on nz layers of a triangular lattice
+// (in-plane spacing s, layer spacing h, adjacent layers shifted by a third of the cell as in a close
+// packing), filling the same region as insert_random_cylinder evenly: nz from the mean spacing of
+// the count in that region, s the largest spacing at which every layer holds its share within
+// R_ins - R, and of each layer's sites the nearest to the axis taken. The seed rotates the lattice
+// about the axis and shifts it in its plane. Neighbours are at least min(s, h) >= 2R apart (an
+// InsertionError when the count does not fit at s = 2R). Ids are 1..n, layer by layer.
+Particles insert_lattice_cylinder(const Case& c);
 
 }  // namespace slagdem

@@ -46,8 +46,9 @@ struct EnumNames {
 };
 
 constexpr EnumNames<ZBoundary, 2> z_boundaries{{"periodic", "walls"}, {ZBoundary::periodic, ZBoundary::walls}};
-constexpr EnumNames<InsertionType, 2> insertion_types{{"random_cylinder", "file"},
-                                                      {InsertionType::random_cylinder, InsertionType::file}};
+constexpr EnumNames<InsertionType, 3> insertion_types{{"random_cylinder", "lattice", "file"},
+                                                      {InsertionType::random_cylinder, InsertionType::lattice,
+                                                       InsertionType::file}};
 constexpr EnumNames<BodyForceType, 2> body_force_types{{"swirl", "none"}, {BodyForceType::swirl, BodyForceType::none}};
 
 // An enum field by name (T: its EnumNames).
@@ -180,12 +181,12 @@ constexpr Key table[] = {
          "the particles' material"),
     section("particles.insertion", "the initial places of the particles"),
     choice("particles.insertion.type", named<insertion_types, &Case::particles, &ParticlesSpec::insertion, &Insertion::type>,
-           insertion_types.names, "random places in the insertion cylinder, or the particle CSV of path"),
+           insertion_types.names, "random places in the insertion cylinder, an ordered start (layers of a triangular lattice filling it evenly), or the particle CSV of path"),
     number("particles.insertion.radius", at<&Case::particles, &ParticlesSpec::insertion, &Insertion::radius>, "m",
-           positive, "random_cylinder: the radius R_ins of the insertion cylinder",
-           "random_cylinder: >= particles.radius, <= domain.cylinder_radius - particles.radius"),
+           positive, "random_cylinder, lattice: the radius R_ins of the insertion cylinder",
+           "random_cylinder, lattice: >= particles.radius, <= domain.cylinder_radius - particles.radius"),
     integer("particles.insertion.seed", at<&Case::particles, &ParticlesSpec::insertion, &Insertion::seed>, "-", 0,
-            "random_cylinder: the seed of the random places"),
+            "random_cylinder: the seed of the random places; lattice: of the lattice's rotation and offset"),
     integer("particles.insertion.max_attempts_per_particle",
             at<&Case::particles, &ParticlesSpec::insertion, &Insertion::max_attempts_per_particle>, "-", 1,
             "random_cylinder: the tries before giving up on one sphere"),

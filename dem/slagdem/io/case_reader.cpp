@@ -531,10 +531,10 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
   if (D.z_max - D.z_min < 2.0 * R)
     r.fail(ds.at("z_max"), ds.sub("z_max"), fmt::format("domain height {} is less than a particle diameter {}", D.z_max - D.z_min, 2.0 * R),
            "z_max - z_min must be >= 2 particles.radius");
-  if (I.type == InsertionType::random_cylinder && I.radius < R)
+  if (I.type != InsertionType::file && I.radius < R)
     r.fail(is.at("radius"), is.sub("radius"), fmt::format("insertion radius {} is smaller than the particle radius {}", I.radius, R),
            "need particles.insertion.radius >= particles.radius");
-  if (I.type == InsertionType::random_cylinder && I.radius + R > D.cylinder_radius * (1.0 + 1e-12))  // equality allowed
+  if (I.type != InsertionType::file && I.radius + R > D.cylinder_radius * (1.0 + 1e-12))  // equality allowed
     r.fail(is.at("radius"), is.sub("radius"),
            fmt::format("insertion radius {} + particle radius {} exceeds the cylinder radius {}", I.radius, R, D.cylinder_radius),
            "need particles.insertion.radius + particles.radius <= domain.cylinder_radius");
@@ -841,7 +841,7 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
 
 void check_insertion_capacity(const Case& c) {
   const ParticlesSpec& P = c.particles;
-  if (P.insertion.type != InsertionType::random_cylinder) return;
+  if (P.insertion.type == InsertionType::file) return;
   // the densest packing fills pi / sqrt(18) of the volume
   const double R = P.radius, h = c.domain.z_max - c.domain.z_min;
   const double densest = P.insertion.radius * P.insertion.radius * h / (4.0 / 3.0 * R * R * R) * std::numbers::pi / std::sqrt(18.0);

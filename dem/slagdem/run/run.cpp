@@ -54,7 +54,7 @@ Particles initial_particles(const Case& c) {
   if (c.particles.insertion.type == InsertionType::file) return io::read_particle_file(c.particles.insertion.path, c);
   io::check_insertion_capacity(c);
   try {
-    return insert_random_cylinder(c);
+    return c.particles.insertion.type == InsertionType::lattice ? insert_lattice_cylinder(c) : insert_random_cylinder(c);
   } catch (const InsertionError& e) {  // named like a bad value of the case: where, key, what to change
     throw InputError(fmt::format("{}: {} (at key 'particles.count')", c.where("particles.count"), e.what()));
   }

@@ -3,7 +3,7 @@
 # where: case:here
 # key: particles.insertion.type
 # says: unknown value 'random_box'
-# says: valid: random_cylinder, file
+# says: valid: random_cylinder, lattice, file
 name: bad-input-base
 domain: {cylinder_radius: 0.02, z_min: 0.0, z_max: 0.001, z_boundary: periodic}
 materials:

@@ -60,8 +60,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 NAN = float("nan")
 
-STUDIES = ["seed_spread", "tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step",
-           "fully_developed", "full_height"]
+STUDIES = ["seed_spread", "tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "rolling",
+           "time_step", "fully_developed", "full_height"]
 # the full-height study's cases and the slice regime each is set against
 FULL_CASES = {"nsp-nsw-full": "NSP–NSW", "sp-sw-full": "SP–SW"}
 FULL_METRICS = [
@@ -91,6 +91,8 @@ READINGS = {
     "insertion": ("R_ins", "0.005", "insertion radius R_ins in m: 5 mm as shipped, 8.66 mm (the printed formula "
                   "as printed), 6 mm (puts one particle from the insertion edge on the wall at 36 t*: chosen to "
                   "match statement 1, evidence only for the others); K_ref: NSP–NSW of the same R_ins and seed"),
+    "packing": ("start", "random_cylinder", "the start: random insertion (shipped) against `lattice`, an ordered "
+                "start at the same density in the same cylinder; K_ref: NSP–NSW of the same start and seed"),
     "wall_rolling": ("mu_r_pw", "0.3", "rolling friction of the non-sticky wall: μ_r = 0.3 (the study's deck, "
                      "shipped) against 0 (a LIGGGHTS wall fix that names no rolling model); K_ref: NSP–NSW of the "
                      "same μ_r and seed"),
@@ -1289,7 +1291,7 @@ def readings_section(studies, out):
                "value of the axis, and for every other value whether its change against the shipped value exceeds "
                "2·sqrt(σ₁² + σ₂²) (**moves it**) or not (within the spread). The layer metrics are those of the "
                "final state (t/t* = 150).\n")
-    for name in ("tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step"):
+    for name in ("tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "rolling", "time_step"):
         st = studies.get(name)
         axis, shipped, what = READINGS[name]
         out.append(f"### {name}: {what}\n")
@@ -1475,25 +1477,26 @@ def full_height_figure(fh, ss, path):
 # "below"/"above" (the study gives a sign: reached if the mean is beyond 0 by 2 sigma).
 DISAGREEMENTS = [
     ("1a", "first maximum of K at t/t* ≈ 36", [("NSP–NSW", "first_max_t_over_tstar", 1)], "near", 36.0,
-     TOL_FIRST_MAX, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+     TOL_FIRST_MAX, ["tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "time_step"]),
     ("2a", "NSP–NSW: the first maximum is below the overall one (K* of the first maximum < 1)",
      [("NSP–NSW", "first_max_k_star", 1)], "below", 1.0, 0.0,
-     ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+     ["tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "time_step"]),
     ("2b", "NSP–NSW: the overall maximum of K at t/t* ≈ 48", [("NSP–NSW", "k_max_t_over_tstar", 1)], "near", 48.0,
-     TOL_K_MAX, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "time_step"]),
+     TOL_K_MAX, ["tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "time_step"]),
     ("3a-ii", "a looser layer on the sticky wall: peak solid fraction NSP–SW − NSP–NSW < 0 (at t/t* = 150 here)",
      [("NSP–SW", "layer.peak_solid_fraction", 1), ("NSP–NSW", "layer.peak_solid_fraction", -1)], "below", 0.0,
-     0.0, ["tangential_ratio", "insertion", "cohesion", "rolling", "time_step"]),
+     0.0, ["tangential_ratio", "insertion", "packing", "cohesion", "rolling", "time_step"]),
     ("3b-v", "SP–NSW deposits most uniformly: its azimuthal cv − SP–SW's < 0 (SP–SW: the next of the shipped "
      "case; at t/t* = 150 here)", [("SP–NSW", "layer.azimuthal_cv", 1), ("SP–SW", "layer.azimuthal_cv", -1)],
-     "below", 0.0, 0.0, ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling"]),
+     "below", 0.0, 0.0, ["tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "rolling"]),
     ("4c-i", "NSP–NSW builds a thicker layer than NSP–SW: layers (h90) NSP–NSW − NSP–SW > 0 (at t/t* = 150 "
      "here; the study's statement is of the fully developed state)",
      [("NSP–NSW", "layer.layers_h90", 1), ("NSP–SW", "layer.layers_h90", -1)], "above", 0.0, 0.0,
-     ["tangential_ratio", "insertion", "wall_rolling", "cohesion", "rolling", "time_step"]),
+     ["tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "rolling", "time_step"]),
 ]
 # what a reading study changes (for the 'remains' lists)
 READING_NAMES = {"tangential_ratio": "the tangential ratio a", "insertion": "the insertion radius",
+                 "packing": "the start (random or ordered)",
                  "wall_rolling": "the non-sticky wall's rolling friction", "cohesion": "the cohesion area",
                  "rolling": "the sticky walls' rolling model", "time_step": "the time step"}
 

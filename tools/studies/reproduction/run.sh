@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs (or continues) one study of the reproduction and copies its results into results/reproduction/.
 #
-#   tools/studies/reproduction/run.sh STUDY [-j N]     STUDY: seed_spread, tangential_ratio, cohesion,
-#                                                      rolling, time_step, fully_developed, example
+#   tools/studies/reproduction/run.sh STUDY [-j N]     STUDY: seed_spread, tangential_ratio, insertion,
+#                                                      packing, wall_rolling, cohesion, rolling, time_step,
+#                                                      fully_developed, full_height, example
 #
 # 1. restores the committed states of STUDY (results/reproduction/state/STUDY/, see state.sh) into
 #    runs/reproduction/STUDY/ for points that are not there yet;
