@@ -1401,7 +1401,8 @@ def full_height_section(fh, ss, results_dir, out):
                     continue
                 d, lim = v - sl.mean, 2 * sl.std
                 inside = abs(d) <= lim
-                cells.append(f"{g(v)}; {'**inside**' if inside else '**outside**'} (Δ = {g(d, 3)}, 2σ = {g(lim, 2)})")
+                rel = f", {100 * d / sl.mean:+.2g} %" if sl.mean != 0 else ""
+                cells.append(f"{g(v)}; {'**inside**' if inside else '**outside**'} (Δ = {g(d, 3)}{rel}, 2σ = {g(lim, 2)})")
             out.append(f"| {desc} | " + " | ".join(cells) + " |")
         out.append("")
     full_height_figure(fh, ss, os.path.join(results_dir, "full_height", "k_star_full_vs_slice.png"))
