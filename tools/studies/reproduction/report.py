@@ -797,7 +797,7 @@ def t100_from_results(st, keep_dir):
 
 
 def analyze_t100(st, analyzer, keep_dir=None):
-    """seed_spread: the analysis of the frame at t/t* = 100 of every finished point."""
+    """seed_spread and full_height: the analysis of the frame at t/t* = 100 of every finished point."""
     for p in st.points:
         if not (p.finished and p.dir):
             continue
@@ -1769,19 +1769,14 @@ def main():
                 continue
             fill_metrics(st, analyzer, (st.spec or {}).get("until_plateau") or
                          ((100.0, 2000.0) if name == "fully_developed" else None))
+            if name in ("seed_spread", "full_height"):  # the layers at t/t* = 100, kept beside the results
+                keep = os.path.join(results_dir, name, "analysis_t100")
+                if st.kind == "runs":
+                    analyze_t100(st, analyzer, keep)
+                else:
+                    t100_from_results(st, keep)
             if name == "seed_spread":
-                keep = os.path.join(results_dir, "seed_spread", "analysis_t100")
-                if st.kind == "runs":
-                    analyze_t100(st, analyzer, keep)
-                else:
-                    t100_from_results(st, keep)
                 pre_impact_identity(st)
-            if name == "full_height":
-                keep = os.path.join(results_dir, "full_height", "analysis_t100")
-                if st.kind == "runs":
-                    analyze_t100(st, analyzer, keep)
-                else:
-                    t100_from_results(st, keep)
     finally:
         analyzer.close()
 
