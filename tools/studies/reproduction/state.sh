@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Small, committable states of a sweep's runs, so that a long sweep can be continued on another machine.
 #
-#   tools/studies/reproduction/state.sh save SWEEP_DIR STATE_DIR      # run folders -> states
+#   tools/studies/reproduction/state.sh save SWEEP_DIR STATE_DIR [--lean]   # run folders -> states
 #   tools/studies/reproduction/state.sh restore STATE_DIR SWEEP_DIR   # states -> run folders (new ones only)
 #
 # A point's state is what `slagdem restart` needs to continue it exactly: case.resolved.yaml, its newest
@@ -9,11 +9,13 @@
 # that the sweep (sweep.json) counts finished also summary.json, final_state.csv and wall_impacts.csv
 # (gzip), which `analyze` reads — and so for a point whose summary.json is of its newest checkpoint.
 # The VTK frames are left out (the restored folder lists the frames it has). After `restore`, run the
-# sweep command again: it resumes every point from its checkpoint.
+# sweep command again: it resumes every point from its checkpoint. --lean: a finished point's state has no
+# checkpoint (the sweep keeps it as finished and analyses its final state; it cannot be continued past its
+# end): for the full case, whose checkpoints are 12 MB.
 set -euo pipefail
 usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
-[ $# -eq 3 ] || usage
-mode=$1 from=$2 to=$3
+[ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && [ "$4" = --lean ]; } || usage
+mode=$1 from=$2 to=$3 lean=${4:-}
 case "$mode" in
   save)
     [ -d "$from/points" ] || { echo "$0: $from/points: no such folder (not a sweep folder)" >&2; exit 2; }
@@ -41,9 +43,11 @@ except Exception:
       if [ -f "$p/summary.json" ] && { [ "$status" = finished ] || [ "$at_end" = True ]; }; then
         cp "$p/summary.json" "$tmp/"
         for f in final_state.csv wall_impacts.csv; do [ -f "$p/$f" ] && gzip -9 -c "$p/$f" > "$tmp/$f.gz"; done
+        [ "$lean" = --lean ] && [ "$status" = finished ] && rm -f "$tmp"/checkpoints/*.ckpt
       fi
       rm -rf "${to:?}/$name"; mv "$tmp" "$to/$name"
-      echo "state: $name: $(basename "$ck") ($(du -sh "$to/$name" | cut -f1))"
+      kept=$(basename "$ck"); ls "$to/$name"/checkpoints/*.ckpt >/dev/null 2>&1 || kept="finished, no checkpoint (--lean)"
+      echo "state: $name: $kept ($(du -sh "$to/$name" | cut -f1))"
     done ;;
   restore)
     [ -d "$from" ] || { echo "$0: $from: no such folder" >&2; exit 2; }
@@ -53,7 +57,7 @@ except Exception:
       if [ -e "$d" ]; then echo "state: $name: $d exists, kept"; continue; fi
       tmp="$to/points/.$name.tmp"; rm -rf "$tmp"; mkdir -p "$tmp/checkpoints"
       cp "$s/case.resolved.yaml" "$tmp/"
-      cp "$s"/checkpoints/*.ckpt "$tmp/checkpoints/"
+      for ck in "$s"/checkpoints/*.ckpt; do [ -f "$ck" ] && cp "$ck" "$tmp/checkpoints/"; done
       gzip -dc "$s/energy.csv.gz" > "$tmp/energy.csv"
       for f in summary.json; do [ -f "$s/$f" ] && cp "$s/$f" "$tmp/"; done
       for f in final_state.csv wall_impacts.csv; do [ -f "$s/$f.gz" ] && gzip -dc "$s/$f.gz" > "$tmp/$f"; done
