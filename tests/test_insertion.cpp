@@ -189,7 +189,7 @@ TEST(Insertion, ImpossibleCountSaysHowManyFit) {
 
 // The ordered start on the slice (6,050 in R_ins = 5 mm, 1 mm) and the full case (60,500, 10 mm),
 // periodic and with walls: exact count, no overlap, inside R_ins and the z range; nz layers evenly
-// spaced holding n / nz each (+1); every particle's nearest neighbour in its layer at one spacing s;
+// spaced, less than a diameter apart (interlocking), holding n / nz each (+1); every particle's nearest neighbour in its layer at one spacing s;
 // the cylinder filled evenly (half of the particles inside (R_ins - R) / sqrt 2, the outermost within
 // two spacings of R_ins - R).
 TEST(Insertion, LatticeOrderedEvenFill) {
@@ -205,7 +205,9 @@ TEST(Insertion, LatticeOrderedEvenFill) {
       zs.erase(std::unique(zs.begin(), zs.end()), zs.end());
       ASSERT_GE(zs.size(), 2u);
       const double dz = zs[1] - zs[0];
-      EXPECT_GE(dz, 2.0 * kRadius);
+      // adjacent layers interlock (closer than a diameter) without overlapping
+      EXPECT_LT(dz, 2.0 * kRadius);
+      EXPECT_GE(dz, std::sqrt(2.0 / 3.0) * 2.0 * kRadius);
       for (std::size_t k = 1; k < zs.size(); ++k) EXPECT_NEAR(zs[k] - zs[k - 1], dz, 1e-12 * h);
       if (zb == ZBoundary::periodic) EXPECT_NEAR(dz * static_cast<double>(zs.size()), h, 1e-12 * h);
       // equal shares per layer; one nearest-neighbour spacing within each layer

@@ -127,16 +127,29 @@ Particles insert_lattice_cylinder(const Case& c) {
   if (rho_max < 0.0 || height < 0.0 || n == 0)
     throw InsertionError(fmt::format("insertion region too small for particles of radius {:g} m", r));
 
-  // the layers: nz from the mean spacing of n sites in the region, as many as fit at spacing >= 2R
-  const double mean_spacing = std::cbrt(pi * rho_max * rho_max * std::max(height, d) / static_cast<double>(n));
-  int nz = std::max(1, static_cast<int>(std::lround(std::max(height, d) / mean_spacing)));
-  auto layer_spacing = [&](int k) { return periodic ? lz / k : (k > 1 ? height / (k - 1) : lz); };
-  while (nz > 1 && layer_spacing(nz) < d) --nz;
-  const double h = layer_spacing(nz);
+  // the layers, spaced h between sqrt(2/3) (2R) and 2R: adjacent layers interlock (spheres of
+  // neighbouring layers can meet once they move, so the start is not a stack of independent planes)
+  // and, shifted by a third of the cell, do not overlap at any in-plane spacing s >= 2R (their nearest
+  // sites are sqrt(h^2 + s^2 / 3) apart). Walls: h = 0.9 (2R), the stack centred in the centres' range.
+  // Periodic: h = Lz / nz, nz even (shifted and unshifted layers alternate across the boundary too) and
+  // h as near 0.9 (2R) as that allows.
+  const double h_min = std::sqrt(2.0 / 3.0) * d * (1.0 + 1e-9);
+  int nz = 1;
+  double h = lz;
+  if (periodic) {
+    nz = std::max(2, static_cast<int>(std::ceil(lz / (0.9 * d))));
+    if (nz % 2 != 0) ++nz;
+    while (nz > 2 && lz / nz < h_min) nz -= 2;
+    if (lz / nz < h_min) nz = 1;  // (too low a domain for two layers: one)
+    h = lz / nz;
+  } else {
+    h = 0.9 * d;
+    nz = static_cast<int>(std::floor(height / h)) + 1;
+  }
+  const double z_mid = 0.5 * (c.domain.z_min + c.domain.z_max);
   auto layer_z = [&](int k) {
     if (periodic) return c.domain.z_min + (k + 0.5) * h;
-    if (nz == 1) return 0.5 * (c.domain.z_min + c.domain.z_max);
-    return k + 1 == nz ? c.domain.z_max - r : c.domain.z_min + r + k * h;  // (the top layer exactly at its bound)
+    return z_mid + (k - 0.5 * (nz - 1)) * h;
   };
 
   // the seed's rotation (within the lattice's 60-degree symmetry) and in-plane offset (in cell units)

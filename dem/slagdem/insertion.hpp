@@ -19,11 +19,12 @@ Particles insert_random_cylinder(const Case& c);
 
 // An ordered start: exactly c.particles.count spheres at rest on nz layers of a triangular lattice
 // (in-plane spacing s, layer spacing h, adjacent layers shifted by a third of the cell as in a close
-// packing), filling the same region as insert_random_cylinder evenly: nz from the mean spacing of
-// the count in that region, s the largest spacing at which every layer holds its share within
-// R_ins - R, and of each layer's sites the nearest to the axis taken. The seed rotates the lattice
-// about the axis and shifts it in its plane. Neighbours are at least min(s, h) >= 2R apart (an
-// InsertionError when the count does not fit at s = 2R). Ids are 1..n, layer by layer.
+// packing), filling the same region as insert_random_cylinder evenly: h near 0.9 (2R), between
+// sqrt(2/3) (2R) and 2R, so that spheres of adjacent layers can meet once they move (not a stack of
+// independent planes); s the largest spacing at which every layer holds its share within R_ins - R,
+// and of each layer's sites the nearest to the axis taken. The seed rotates the lattice about the
+// axis and shifts it in its plane. No two spheres overlap (an InsertionError when the count does not
+// fit at s = 2R). Ids are 1..n, layer by layer.
 Particles insert_lattice_cylinder(const Case& c);
 
 }  // namespace slagdem

@@ -1,7 +1,8 @@
 # Reading of the start: the random insertion (as shipped; LIGGGHTS's insert/pack, which the study names,
 # is a random sequential insertion too) against an ordered one, `lattice`: the same count in the same
 # cylinder (R_ins = 5 mm) at the same mean density, on evenly spaced layers of a triangular lattice
-# (the seed turns and shifts it). Whether the start's disorder (clusters and gaps of the random
+# that interlock (0.9 diameters apart, so that the motion is not confined to independent planes; the
+# seed turns and shifts the lattice). Whether the start's disorder (clusters and gaps of the random
 # placement) shapes the arrival at the wall: the first maximum of K, NSP-NSW's later rise, the layers.
 # Three seeds per point (the seed axis first), to t/t* = 150; K_ref is the NSP-NSW run of the same start
 # and seed.

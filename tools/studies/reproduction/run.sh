@@ -50,6 +50,8 @@ unfinished=0
 [ $status -ne 0 ] && unfinished=1
 # the long studies continue across machines; a reading study's points (t/t* <= 150) are rerun instead
 if { [ "$study" = fully_developed ] || [ "$study" = full_height ]; } && { [ $unfinished -eq 1 ] || [ "$study" = fully_developed ]; }; then
-  "$here/state.sh" save "$out" "$state"
+  # (the full case's finished points without their 12 MB checkpoints: they are kept, not continued)
+  lean=(); [ "$study" = full_height ] && lean=(--lean)
+  "$here/state.sh" save "$out" "$state" "${lean[@]}"
 fi
 exit $status
