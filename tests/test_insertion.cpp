@@ -126,11 +126,14 @@ TEST(Insertion, UniformInTheCylinder) {
   EXPECT_NEAR(zmean, 0.001, 4 * 0.002 / std::sqrt(12.0 * n));
 }
 
-TEST(Insertion, ReproducibleFromTheSeed) {
-  const Particles a = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 7));
-  const Particles b = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 7));
-  const Particles d = insert_random_cylinder(insertion_case(2000, 0.003, 0.001, 8));
-  ASSERT_EQ(a.size(), b.size());
+// The same seed places the same particles; another seed places none at the same place.
+void expect_seeded(Particles (*insert)(const Case&), double r_ins) {
+  const Particles a = insert(insertion_case(2000, r_ins, 0.001, 7));
+  const Particles b = insert(insertion_case(2000, r_ins, 0.001, 7));
+  const Particles d = insert(insertion_case(2000, r_ins, 0.001, 8));
+  ASSERT_EQ(a.size(), 2000u);
+  ASSERT_EQ(b.size(), 2000u);
+  ASSERT_EQ(d.size(), 2000u);
   std::size_t same = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.x[i], b.x[i]) << i;
@@ -138,6 +141,8 @@ TEST(Insertion, ReproducibleFromTheSeed) {
   }
   EXPECT_EQ(same, 0u);
 }
+
+TEST(Insertion, ReproducibleFromTheSeed) { expect_seeded(insert_random_cylinder, 0.003); }
 
 // The study's setup (the study's Section 3): 60,500 spheres of 100 um in R_ins = 5 mm, z in [0, 0.01] m periodic
 // (solid fraction 0.32). LIGGGHTS 3.8's insert/pack placed only 56,077 of them.
@@ -241,19 +246,7 @@ TEST(Insertion, LatticeOrderedEvenFill) {
 }
 
 // The seed turns and shifts the lattice: the same seed, the same start; another, another.
-TEST(Insertion, LatticeFromTheSeed) {
-  const Particles a = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 7));
-  const Particles b = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 7));
-  const Particles d = insert_lattice_cylinder(insertion_case(2000, 0.004, 0.001, 8));
-  ASSERT_EQ(a.size(), 2000u);
-  ASSERT_EQ(d.size(), 2000u);
-  std::size_t same = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a.x[i], b.x[i]) << i;
-    same += (a.x[i] == d.x[i]);
-  }
-  EXPECT_EQ(same, 0u);
-}
+TEST(Insertion, LatticeFromTheSeed) { expect_seeded(insert_lattice_cylinder, 0.004); }
 
 // More particles than a lattice at contact spacing holds: InsertionError naming the way out.
 TEST(Insertion, LatticeTooManyIsAnError) {

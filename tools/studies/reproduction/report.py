@@ -1554,7 +1554,7 @@ def disagreements_section(studies, rows, out):
         out.append(f"Verdict on the shipped slices: {v}.\n")
         out.append("| study | value | quantity | Δ against the shipped value | on the study's side | cause? |")
         out.append("|---|---|---|---|---|---|")
-        run, notrun = [], []
+        notrun = []
         ship_on_side = False
         for name in relevant:
             st = studies.get(name)
@@ -1609,7 +1609,6 @@ def disagreements_section(studies, rows, out):
                 else:
                     cause = "**ruled out**" + ("" if toward else " (moves it away)" if moved else "")
                 out.append(f"| {name} | {axis} = {lab} | {s1.text()} | {dtxt} | {side} | {cause} |")
-            run.append(name)
         out.append("")
         if ship_on_side:
             out.append("Here the shipped case itself is on the study's side at t/t* = 150: the disagreement is one "

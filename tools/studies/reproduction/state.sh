@@ -13,7 +13,7 @@
 # checkpoint (the sweep keeps it as finished and analyses its final state; it cannot be continued past its
 # end): for the full case, whose checkpoints are 12 MB.
 set -euo pipefail
-usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
+usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR [--lean] | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
 [ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && [ "$4" = --lean ]; } || usage
 mode=$1 from=$2 to=$3 lean=${4:-}
 case "$mode" in
