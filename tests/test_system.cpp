@@ -349,5 +349,60 @@ TEST_P(PairPruning, SameForcesAsEveryListedPair) {
 
 INSTANTIATE_TEST_SUITE_P(BothTangentialModels, PairPruning, ::testing::Values("history", "history_liggghts"));
 
+// The pass between two steps in SIMD lanes (two particles at a time, System::set_lane_pass)
+// against the scalar loop: a dense, monodisperse, cohesive gas with friction and rolling friction
+// under the swirl force, part of it beyond the cut-off r', an odd particle count (the last
+// particle goes through the scalar loop). Run in chunks of steps (the fused pass runs between
+// the steps of a chunk), the states, the step energies and the kinetic peak must be the same bit
+// for bit after every chunk.
+TEST(LanePass, SameStateAsTheScalarPass) {
+  Case c = make_case(Coeffs{0.5, 0.3, 0.2, 2e5}, Coeffs{0.5, 0.3, 0.2, 2e5}, "cdt_noreverse", "sjkr");
+  c.domain.cylinder_radius = 0.002;
+  c.body_force.type = BodyForceType::swirl;
+  c.body_force.omega = 2000.0;
+  c.body_force.tangential_ratio = 2.29;
+  c.body_force.cutoff_radius = 0.0015;
+  std::mt19937_64 rng(5);
+  const std::vector<Body> b = random_bodies(rng, 701, c.domain.cylinder_radius, c, kRadius, kRadius, 1.5, 2e4);
+  ASSERT_EQ(b.size(), 701u);
+  System lanes = make_system(c, b);
+  System scalar = make_system(c, b);
+  scalar.set_lane_pass(false);
+#ifdef SLAGDEM_HAVE_LANES
+  ASSERT_TRUE(lanes.lane_pass_active());
+#endif
+  ASSERT_FALSE(scalar.lane_pass_active());
+  std::int64_t wall_steps = 0, pair_steps = 0;
+  std::size_t beyond = 0;
+  for (int k = 0; k < 400; ++k) {
+    lanes.advance(50);
+    scalar.advance(50);
+    const Particles& a = lanes.particles();
+    const Particles& e = scalar.particles();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.id[i], e.id[i]);
+      ASSERT_TRUE(a.x[i] == e.x[i] && a.v[i] == e.v[i] && a.omega[i] == e.omega[i] && a.f[i] == e.f[i] &&
+                  a.torque[i] == e.torque[i])
+          << "particle " << a.id[i] << " differs after " << 50 * (k + 1) << " steps";
+    }
+    const Energies ea = lanes.last_step_energies(), ee = scalar.last_step_energies();
+    ASSERT_EQ(ea.translational, ee.translational);
+    ASSERT_EQ(ea.rotational, ee.rotational);
+    ASSERT_EQ(lanes.kinetic_peak().energy, scalar.kinetic_peak().energy);
+    ASSERT_EQ(lanes.neighbor_list().builds, scalar.neighbor_list().builds);
+    wall_steps += lanes.counts().wall_contacts;
+    pair_steps += lanes.counts().pair_contacts;
+    if (k == 0)
+      for (const Vec3& x : a.x) beyond += x.x() * x.x() + x.y() * x.y() >= 0.0015 * 0.0015;
+  }
+  std::printf("  %zu of 701 particles beyond r' after 50 steps; contacts at the chunks' ends: %lld pair, %lld wall; %lld builds\n",
+              beyond, static_cast<long long>(pair_steps), static_cast<long long>(wall_steps),
+              static_cast<long long>(lanes.neighbor_list().builds));
+  EXPECT_GT(beyond, 100u);
+  EXPECT_GT(pair_steps, 400 * 2);
+  EXPECT_GT(wall_steps, 200);
+  EXPECT_GE(lanes.neighbor_list().builds, 3);
+}
+
 }  // namespace
 }  // namespace slagdem

@@ -123,22 +123,21 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
       }
     }
   };
-  // two passes (count, then fill) so that the list takes exactly the memory it needs
+  // one pass; the arrays keep their capacity from build to build (a list that shrank to less than
+  // half of it gives the memory back)
   offsets.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    for_each_partner(i, [&](std::uint32_t) { ++count; });
-    offsets[i + 1] = offsets[i] + count;
-  }
   neighbors.clear();
-  neighbors.shrink_to_fit();
-  neighbors.resize(offsets[n]);
   heads.clear();
-  heads.shrink_to_fit();
-  heads.resize(offsets[n]);
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = offsets[i];
-    for_each_partner(i, [&](std::uint32_t j) { heads[k] = static_cast<std::uint32_t>(i), neighbors[k++] = j; });
+    for_each_partner(i, [&](std::uint32_t j) {
+      heads.push_back(static_cast<std::uint32_t>(i));
+      neighbors.push_back(j);
+    });
+    offsets[i + 1] = static_cast<std::uint32_t>(neighbors.size());
+  }
+  if (2 * neighbors.size() < neighbors.capacity()) {
+    neighbors.shrink_to_fit();
+    heads.shrink_to_fit();
   }
   slot.assign(neighbors.size(), kNoSlot);
   pool.clear();

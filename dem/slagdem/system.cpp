@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "slagdem/contact/model.hpp"
+#include "slagdem/lanes.hpp"
 #include "slagdem/parallel/domain.hpp"
 
 namespace slagdem {
@@ -538,7 +539,72 @@ void System::pass(PassState& ps) {
   const Uniform u = uniform_;  // (in registers: stores to the particles cannot change it)
   Energies e;
   double maxd2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i0 = 0;
+#ifdef SLAGDEM_HAVE_LANES
+  if (kBodyAndSecondHalf && kFirstHalf && kUniform && lanes_) {
+    // Two particles at a time, in lanes: each lane does the operations of the loop below in the
+    // same order (the swirl force's zero outside r' is added as +0 there too) and the energies are
+    // summed in the particles' order, so the results are bitwise those of the loop below (the
+    // largest displacement, kept lane by lane, is the same in any order).
+    namespace L = lanes;
+    const __m128d vhm = L::splat(h * u.inv_mass), vhi = L::splat(h * u.inv_inertia), vdt = L::splat(dt);
+    const __m128d vk = L::splat(u.mass * swirl_force.omega * swirl_force.omega);
+    const __m128d va = L::splat(swirl_force.a), vc2 = L::splat(swirl_force.cutoff2);
+    const double ct = 0.5 * u.mass, cr = 0.5 * (0.4 * u.mass * u.radius * u.radius);
+    const __m128d vct = L::splat(ct), vcr = L::splat(cr);
+    __m128d vmax = L::zero();
+    for (; i0 + 2 <= n; i0 += 2) {
+      const std::size_t i = i0;
+      const bool l0 = loaded[i] != 0, l1 = loaded[i + 1] != 0;
+      L::V2 f{L::zero(), L::zero(), L::zero()}, t = f;
+      if (l0 || l1) {
+        const __m128d m = L::mask(l0, l1);
+        f = L::select(L::load(force[i].data()), m);
+        t = L::select(L::load(torque[i].data()), m);
+      }
+      L::V2 xi = L::load(x[i].data());
+      if (swirl) {
+        const __m128d rho2 = _mm_add_pd(_mm_mul_pd(xi.x, xi.x), _mm_mul_pd(xi.y, xi.y));
+        const __m128d inside = _mm_cmpnge_pd(rho2, vc2);
+        const __m128d sx = _mm_mul_pd(vk, _mm_sub_pd(xi.x, _mm_mul_pd(va, xi.y)));
+        const __m128d sy = _mm_mul_pd(vk, _mm_add_pd(xi.y, _mm_mul_pd(va, xi.x)));
+        f.x = _mm_add_pd(f.x, _mm_and_pd(sx, inside));
+        f.y = _mm_add_pd(f.y, _mm_and_pd(sy, inside));
+        f.z = _mm_add_pd(f.z, L::zero());
+      }
+      L::V2 vi = L::add_scaled(L::load(v[i].data()), vhm, f);
+      L::V2 wi = L::add_scaled(L::load(w[i].data()), vhi, t);
+      const __m128d et = _mm_mul_pd(vct, L::squared_norm(vi));
+      const __m128d er = _mm_mul_pd(vcr, L::squared_norm(wi));
+      e.translational += L::lane0(et);
+      e.rotational += L::lane0(er);
+      e.translational += L::lane1(et);
+      e.rotational += L::lane1(er);
+      vi = L::add_scaled(vi, vhm, f);
+      xi = L::add_scaled(xi, vdt, vi);
+      wi = L::add_scaled(wi, vhi, t);
+      // (lane by lane: the largest of a set is the same in any order, a NaN is kept)
+      const __m128d d2 = L::squared_norm(L::sub(xi, L::load(xb[i].data())));
+      const __m128d keep = _mm_or_pd(_mm_cmpunord_pd(vmax, vmax), _mm_cmple_pd(d2, vmax));
+      vmax = _mm_or_pd(_mm_and_pd(keep, vmax), _mm_andnot_pd(keep, d2));
+      L::store(x[i].data(), xi);
+      L::store(v[i].data(), vi);
+      L::store(w[i].data(), wi);
+      if (l0) {
+        force[i].setZero();
+        torque[i].setZero();
+        loaded[i] = 0;
+      }
+      if (l1) {
+        force[i + 1].setZero();
+        torque[i + 1].setZero();
+        loaded[i + 1] = 0;
+      }
+    }
+    maxd2 = nan_max(nan_max(maxd2, L::lane0(vmax)), L::lane1(vmax));
+  }
+#endif
+  for (std::size_t i = i0; i < n; ++i) {
     // a particle that no contact touched since its forces were cleared has f = torque = +0: they
     // are not read (nor cleared again), the same zeros are used
     const bool li = loaded[i] != 0;
@@ -574,6 +640,14 @@ void System::pass(PassState& ps) {
   }
   ps.e = e;
   ps.maxd2 = maxd2;
+}
+
+bool System::lane_pass_active() const {
+#ifdef SLAGDEM_HAVE_LANES
+  return lanes_ && uniform_.on;
+#else
+  return false;
+#endif
 }
 
 void System::end_of_step(const Energies& e) {

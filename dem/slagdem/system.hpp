@@ -174,6 +174,12 @@ class System {
     if (loaded_.size() < n) loaded_.resize(n, 1);
     return loaded_.data();
   }
+  // The pass over the particles between two steps handles two particles at a time in SIMD lanes
+  // when the particles are uniform (on by default where the CPU has SSE2); off, it runs the scalar
+  // loop. The same results either way: the switch is there to check that.
+  void set_lane_pass(bool on) { lanes_ = on; }
+  // Whether the lane pass runs for these particles (compiled in, on, and the particles uniform).
+  bool lane_pass_active() const;
   std::size_t visited_pair_count() const { return near_pairs_[0].size() + near_pairs_[1].size(); }
   // Called by the wall loop when particle i touches a wall for the first time, with n the wall's
   // normal into the particle: the system records the impact (WallImpact).
@@ -250,6 +256,7 @@ class System {
   std::vector<std::uint32_t> near_pairs_[2];
   double near_reach_ = -1.0;
   bool prune_ = true;
+  bool lanes_ = true;
   std::vector<std::uint8_t> loaded_;
   // Whether every owned particle has the same radius, mass, inverse mass and inverse inertia (as
   // doubles, exactly), and those numbers: the pass then uses them instead of reading four arrays
