@@ -231,9 +231,22 @@ class ForceEngineImpl final : public ForceEngine {
     const int wm = s.wall_material_index();
     const contact::PairTable& table = s.pairs();
     std::uint8_t* const loaded = s.loaded_forces(p.size());
+    // A candidate with rho^2 below (R - r)^2 (1 - 1e-12) is clear of the wall (R - rho exceeds r
+    // by about 1e-12 R, far more than the rounding of rho and of R - rho): it takes the branch of
+    // wall_contact that it would take with rho computed, without the square root.
+    const double R = g.cylinder_radius;
+    const double r_uniform = s.uniform_radius();
+    const double clear_uniform = r_uniform > 0.0 ? (R - r_uniform) * (R - r_uniform) * (1.0 - 1e-12) : 0.0;
     for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
       const Vec3& x = p.x[i];
-      const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+      const double rho2 = x.x() * x.x() + x.y() * x.y();
+      const double ri = p.radius[i];
+      const double clear = ri == r_uniform ? clear_uniform : (R - ri) * (R - ri) * (1.0 - 1e-12);
+      if (rho2 < clear && ri < R) {
+        if (p.wall_slot_of(i, kCylinder) != kNoWallSlot) p.wall_release(i, kCylinder);
+        continue;
+      }
+      const double rho = std::sqrt(rho2);
       const double dist = g.cylinder_radius - rho;
       Vec3 n = rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0);
       wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc, loaded);
