@@ -246,14 +246,17 @@ def prepare_states(slagdem, cache, want):
 # ---------------------------------------------------------------------------------------- programs
 
 def liggghts_vars(state, steps, bf):
-    pp, pw = crosscheck.REGIMES["nsp-nsw"]["pp"], crosscheck.REGIMES["nsp-nsw"]["pw"]
+    # (a state of one regime, regime_layers.py, carries its regime; the full case's states are NSP-NSW)
+    regime = state.get("regime", "nsp-nsw")
+    pp, pw = crosscheck.REGIMES[regime]["pp"], crosscheck.REGIMES[regime]["pw"]
     return {
         "DATA": state["stem"] + ".data", "NS": str(steps), "DT": "1e-08", "THERMO": str(steps),
         "YM": repr(crosscheck.YOUNG), "NU": repr(crosscheck.POISSON),
         "EPP": repr(pp[0]), "EPW": repr(pw[0]), "MUPP": repr(pp[1]), "MUPW": repr(pw[1]),
         "MURPP": repr(pp[2]), "MURPW": repr(pw[2]),
         "COHPP": repr(crosscheck.COHESION), "COHPW": repr(crosscheck.COHESION),
-        "ROLLW": "cdt", "ROLLPP": "off", "RCYL": repr(crosscheck.CYL_RADIUS), "BF": "1" if bf else "0",
+        "ROLLW": state.get("rolling", "cdt"), "ROLLPP": "off", "RCYL": repr(crosscheck.CYL_RADIUS),
+        "BF": "1" if bf else "0",
         "OM2": repr(crosscheck.OMEGA ** 2), "A": repr(crosscheck.TANGENTIAL_RATIO),
         "RCUT": repr(crosscheck.CUTOFF), "SKIN": repr(crosscheck.SKIN), "REBUILD": "0", "COUNT": "0",
         "DUMPDIR": ".",
@@ -321,8 +324,11 @@ def run_liggghts(args, state, bf, wd, np=1):
 
 
 def write_slagdem_case(path, state, steps):
-    with open(FULL_CASE) as f:
+    base = state.get("case", FULL_CASE)
+    with open(base) as f:
         case = yaml.safe_load(f)
+    if "regime" in state:  # the wall's rolling model of the LIGGGHTS deck, the same work
+        case["models"]["rolling"] = state.get("rolling", "cdt")
     case["name"] = "benchmark-" + os.path.basename(state["stem"])
     case["domain"]["z_max"] = case["domain"]["z_min"] + state["height"]
     case["particles"] = {"radius": state["radius"], "material": "particle",
@@ -331,7 +337,7 @@ def write_slagdem_case(path, state, steps):
     case["output"] = {"energy_every": steps, "frame_every_tstar": 0, "checkpoint_every_tstar": 0}
     case["neighbor"]["skin"] = crosscheck.SKIN
     with open(path, "w") as f:
-        f.write("# written by tools/benchmark/benchmark.py from cases/body-force/nsp-nsw/full.yaml\n")
+        f.write("# written by tools/benchmark/benchmark.py from %s\n" % os.path.relpath(base, ROOT))
         yaml.safe_dump(case, f, sort_keys=False, default_flow_style=None)
 
 
