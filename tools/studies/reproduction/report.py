@@ -61,7 +61,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 NAN = float("nan")
 
 STUDIES = ["seed_spread", "tangential_ratio", "insertion", "packing", "wall_rolling", "cohesion", "rolling",
-           "time_step", "fully_developed", "full_height"]
+           "time_step", "sticky_dt", "fully_developed", "full_height"]
 # the full-height study's cases and the slice regime each is set against
 FULL_CASES = {"nsp-nsw-full": "NSP–NSW", "sp-sw-full": "SP–SW"}
 FULL_METRICS = [
@@ -1621,6 +1621,66 @@ def disagreements_section(studies, rows, out):
         out.append("No statement the shipped slices disagree with (or no seed_spread data yet).\n")
 
 
+def sticky_dt_section(st, ss, out):
+    """SP-SW as the study ran it (cdt rolling at 1e-10 s) on a half-height sub-slice, against cdt and the shipped
+    cdt_noreverse at 1e-8 s, and against the full slice's seed spread (seed_spread, cdt_noreverse, 1e-8 s). K
+    over the run's own first maximum (the first maximum comes before the wall: it scales with the particle
+    count, and is the K_ref of the slices, whose regimes share it)."""
+    out.append("## SP–SW as the study ran it: `cdt` at Δt = 1e-10 s (sticky_dt)\n")
+    if st is None or st.kind == "absent":
+        out.append("not run yet (`tools/studies/reproduction/run.sh sticky_dt`)\n")
+        return
+    at = [36, 48, 60]
+    out.append("A half-height periodic sub-slice (0.5 mm, 3,025 particles, the slice's density), to t/t* = 60: "
+               "`tools/studies/reproduction/sticky_dt.yaml`. K/K₁ is K over the run's own first maximum K₁ (for "
+               "the slices K₁ = K_ref). The last row is the full slice's seed spread for the shipped reading.\n")
+    out.append("| run | state | first maximum t/t* | " + " | ".join(f"K/K₁ at {x}" for x in at) + " |")
+    out.append("|---|---|---|" + "---|" * len(at))
+
+    def ratios(p):
+        k1, kref = p.m.get("first_max_k", NAN), p.m.get("k_ref", NAN)
+        return [p.m.get(f"k_star_at_{label_t(x)}", NAN) * kref / k1 if finite(k1) and k1 > 0 else NAN for x in at]
+
+    rows = {}
+    for p in st.points:
+        lab = f"rolling {p.values.get('rolling')}, Δt = {p.values.get('dt')} s, seed {p.seed}"
+        if p.finished:
+            r = ratios(p)
+            rows[(p.values.get("rolling"), fnum(p.values.get("dt")))] = r
+            out.append(f"| {lab} | finished | {g(p.m.get('first_max_t_over_tstar', NAN))} | "
+                       + " | ".join(g(v) for v in r) + " |")
+        else:
+            state = p.state
+            if p.row is not None and str(p.row.get("status", "")).startswith("failed"):
+                state = p.row["status"]
+                e = p.energy() if p.dir else None
+                if e is not None and len(e["t"]):
+                    state += f", energy rows to t/t* = {g(float(e['t'][-1]))}"
+            out.append(f"| {lab} | {state} | — | " + " | ".join("—" for _ in at) + " |")
+    spread = []
+    if ss is not None:
+        ps = [p for p in ss.points if p.finished and p.regime == "SP–SW"]
+        per = [ratios(p) for p in ps]
+        spread = [Stat([r[j] for r in per]) for j in range(len(at))]
+        t1 = Stat([p.m.get("first_max_t_over_tstar", NAN) for p in ps])
+        out.append("| full slice (6,050 particles), cdt_noreverse, Δt = 1e-8 s, seed_spread | finished | "
+                   f"{t1.text()} | " + " | ".join(s_.text() for s_ in spread) + " |")
+    out.append("")
+    study = rows.get(("cdt", 1e-10))
+    ship = rows.get(("cdt_noreverse", 1e-8))
+    if study and ship and spread and all(s_.n >= 2 for s_ in spread):
+        parts = []
+        for j, x in enumerate(at):
+            d = study[j] - ship[j]
+            lim = 2 * math.sqrt(2) * spread[j].std
+            parts.append(f"at {x}: Δ = {g(d, 3)} against 2·sqrt(2)·σ = {g(lim, 2)} "
+                         + ("(**beyond**)" if abs(d) > lim else "(within)"))
+        out.append("The study's reading (cdt, 1e-10 s) against the shipped one (cdt_noreverse, 1e-8 s), both on the "
+                   "sub-slice, one seed each; the spread is the full slice's σ of one seed, times sqrt(2) for a "
+                   "difference of two runs (the sub-slice's own spread, with half the particles, is likely larger "
+                   "and is not measured): " + "; ".join(parts) + ".\n")
+
+
 def rotational_section(ss, out):
     out.append("## Rotational energy\n")
     out.append("K* of the total kinetic energy (translational + rotational, normalised by the largest total K of "
@@ -1846,6 +1906,7 @@ def main():
 
     readings_section(studies, out)
     disagreements_section(studies, rows, out)
+    sticky_dt_section(studies.get("sticky_dt"), ss, out)
     full_height_section(studies.get("full_height"), ss, results_dir, out)
     rotational_section(ss, out)
     runtimes_section(studies, out)
