@@ -1301,6 +1301,11 @@ def readings_section(studies, out):
         fin = [p for p in st.points if p.finished]
         out.append(f"{len(fin)} of {st.total} points finished ({relpath(st.folder)}"
                    + (f"; {'; '.join(st.notes)}" if st.notes else "") + ").\n")
+        failed = [p for p in st.points if not p.finished and p.row is not None
+                  and str(p.row.get("status", "")).startswith("failed")]
+        if failed:
+            out.append("Failed (a fault stopped the run; the point's log says which): "
+                       + "; ".join(f"`{p.name}` ({p.row['status']})" for p in failed) + ".\n")
         if not fin:
             continue
         labels = []
