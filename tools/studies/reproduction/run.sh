@@ -3,7 +3,7 @@
 #
 #   tools/studies/reproduction/run.sh STUDY [-j N]     STUDY: seed_spread, tangential_ratio, insertion,
 #                                                      packing, wall_rolling, cohesion, rolling, time_step,
-#                                                      fully_developed, full_height, example
+#                                                      sticky_dt, fully_developed, full_height, example
 #
 # 1. restores the committed states of STUDY (results/reproduction/state/STUDY/, see state.sh) into
 #    runs/reproduction/STUDY/ for points that are not there yet;
@@ -12,7 +12,7 @@
 #    whose case a finished seed_spread run has — the shipped reading — from a copy of that run);
 # 3. copies sweep.csv, sweep.json and the figures to results/reproduction/STUDY/ (fully_developed also:
 #    `slagdem compare` of its four runs at the state reached, in results/reproduction/fully_developed/compare/),
-#    and saves the states of the long studies' points (fully_developed, and full_height while unfinished)
+#    and saves the states of the long studies' points (fully_developed, sticky_dt, and full_height while unfinished)
 #    into results/reproduction/state/STUDY/; a reading study's points (t/t* <= 150) are rerun instead.
 # Stop it with Ctrl-C (the running points write checkpoints); run it again to continue.
 set -euo pipefail
@@ -49,9 +49,11 @@ unfinished=0
 [ -f "$out/sweep.json" ] && grep -q '"status": "\(stopped\|not run\|continued\)' "$out/sweep.json" && unfinished=1
 [ $status -ne 0 ] && unfinished=1
 # the long studies continue across machines; a reading study's points (t/t* <= 150) are rerun instead
-if { [ "$study" = fully_developed ] || [ "$study" = full_height ]; } && { [ $unfinished -eq 1 ] || [ "$study" = fully_developed ]; }; then
-  # (the full case's finished points without their 12 MB checkpoints: they are kept, not continued)
-  lean=(); [ "$study" = full_height ] && lean=(--lean)
+# (sticky_dt's 1e-10 s point is hours of one core: its states are kept, finished or not)
+if { [ "$study" = fully_developed ] || [ "$study" = full_height ] || [ "$study" = sticky_dt ]; } &&
+   { [ $unfinished -eq 1 ] || [ "$study" != full_height ]; }; then
+  # (finished points of the full case and of sticky_dt without their checkpoints: kept, not continued)
+  lean=(); [ "$study" != fully_developed ] && lean=(--lean)
   "$here/state.sh" save "$out" "$state" "${lean[@]}"
 fi
 exit $status
