@@ -11,8 +11,6 @@
 #define SLAGDEM_HAVE_LANES 1
 #include <emmintrin.h>
 
-#include <cstdint>
-
 namespace slagdem::lanes {
 
 struct V2 {

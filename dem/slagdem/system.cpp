@@ -235,14 +235,11 @@ class ForceEngineImpl final : public ForceEngine {
     // by about 1e-12 R, far more than the rounding of rho and of R - rho): it takes the branch of
     // wall_contact that it would take with rho computed, without the square root.
     const double R = g.cylinder_radius;
-    const double r_uniform = s.uniform_radius();
-    const double clear_uniform = r_uniform > 0.0 ? (R - r_uniform) * (R - r_uniform) * (1.0 - 1e-12) : 0.0;
     for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
       const Vec3& x = p.x[i];
       const double rho2 = x.x() * x.x() + x.y() * x.y();
       const double ri = p.radius[i];
-      const double clear = ri == r_uniform ? clear_uniform : (R - ri) * (R - ri) * (1.0 - 1e-12);
-      if (rho2 < clear && ri < R) {
+      if (ri < R && rho2 < (R - ri) * (R - ri) * (1.0 - 1e-12)) {
         if (p.wall_slot_of(i, kCylinder) != kNoWallSlot) p.wall_release(i, kCylinder);
         continue;
       }

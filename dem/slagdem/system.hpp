@@ -178,9 +178,6 @@ class System {
   // when the particles are uniform (on by default where the CPU has SSE2); off, it runs the scalar
   // loop. The same results either way: the switch is there to check that.
   void set_lane_pass(bool on) { lanes_ = on; }
-  // The radius of every owned particle when they all have the same one (checked at every
-  // neighbour build), else 0.
-  double uniform_radius() const { return uniform_.on ? uniform_.radius : 0.0; }
   // Whether the lane pass runs for these particles (compiled in, on, and the particles uniform).
   bool lane_pass_active() const;
   std::size_t visited_pair_count() const { return near_pairs_[0].size() + near_pairs_[1].size(); }

@@ -1301,11 +1301,10 @@ def readings_section(studies, out):
         fin = [p for p in st.points if p.finished]
         out.append(f"{len(fin)} of {st.total} points finished ({relpath(st.folder)}"
                    + (f"; {'; '.join(st.notes)}" if st.notes else "") + ").\n")
-        failed = [p for p in st.points if not p.finished and p.row is not None
-                  and str(p.row.get("status", "")).startswith("failed")]
+        failed = [p for p in st.points if failed_status(p)]
         if failed:
             out.append("Failed (a fault stopped the run; the point's log says which): "
-                       + "; ".join(f"`{p.name}` ({p.row['status']})" for p in failed) + ".\n")
+                       + "; ".join(f"`{p.name}` ({failed_status(p)})" for p in failed) + ".\n")
         if not fin:
             continue
         labels = []
@@ -1626,6 +1625,12 @@ def disagreements_section(studies, rows, out):
         out.append("No statement the shipped slices disagree with (or no seed_spread data yet).\n")
 
 
+def failed_status(p):
+    """The sweep's status of a point that a fault stopped ("failed (exit N)"), else None."""
+    status = str(p.row.get("status", "")) if p.row is not None else ""
+    return status if not p.finished and status.startswith("failed") else None
+
+
 def sticky_dt_section(st, ss, out):
     """SP-SW as the study ran it (cdt rolling at 1e-10 s) on a half-height sub-slice, against cdt and the shipped
     cdt_noreverse at 1e-8 s, and against the full slice's seed spread (seed_spread, cdt_noreverse, 1e-8 s). K
@@ -1655,9 +1660,8 @@ def sticky_dt_section(st, ss, out):
             out.append(f"| {lab} | finished | {g(p.m.get('first_max_t_over_tstar', NAN))} | "
                        + " | ".join(g(v) for v in r) + " |")
         else:
-            state = p.state
-            if p.row is not None and str(p.row.get("status", "")).startswith("failed"):
-                state = p.row["status"]
+            state = failed_status(p) or p.state
+            if failed_status(p):
                 e = p.energy() if p.dir else None
                 if e is not None and len(e["t"]):
                     state += f", energy rows to t/t* = {g(float(e['t'][-1]))}"
