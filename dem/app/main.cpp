@@ -205,6 +205,9 @@ int slagdem_main(int argc, char** argv) {
                 "write sweep.csv, sweep.json and the figures of the points as they are (finished, stopped, not run); "
                 "run nothing");
   swc->add_option("--reuse", sw.reuse, "another sweep folder: its finished points of the same case (name and end aside) are copied in (repeatable)");
+  swc->add_flag("--reanalyze", sw.reanalyze,
+                "analyse every finished point again (default: a point whose stored analysis is not of its run as it is "
+                "now, or was made with other analysis options)");
   swc->add_flag("--no-plots", sw_no_plots, "write sweep.csv without figures");
   swc->add_flag("--quiet,-q", sw.quiet, "no progress messages");
   add_analysis_options(swc);

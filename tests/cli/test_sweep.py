@@ -1,5 +1,6 @@
 """Tests of `slagdem sweep`: point names and order, sweep.csv against the runs' own files, resuming
 after a stop (bitwise the uninterrupted run; the stopped sweep's sweep.csv says so, as `--table` does), continuing to a later end, refusal of a changed point,
+a finished point kept from its committed record (tools/studies/reproduction/state.sh save --record),
 and the error discipline of the sweep file (exit 2, file:line:column and key, nothing written).
 
 Run by CTest as /usr/bin/python3 -m unittest -v test_sweep with SLAGDEM and SLAGDEM_SOURCE set.
@@ -228,6 +229,43 @@ zip: [[case, e_w]]
                  open(os.path.join(first, "points", theirs, "final_state.csv"), "rb") as b:
                 self.assertEqual(a.read(), b.read())
         self.assertTrue(os.path.isfile(os.path.join(out, "points", "s=2_a=3.5", "summary.json")))
+
+    def test_a_finished_points_record_is_kept_with_its_analysis(self):
+        # a finished point saved as its record (state.sh save --record: no checkpoint, no final state, no
+        # frames) and restored into a new sweep folder, as on another machine, is kept as finished with
+        # the same row of sweep.csv; --reanalyze analyses it again, and without its state it cannot be
+        spec = self.write(SMALL.replace("values: [1, 2]}", "values: [1]}").replace("values: [2.29, 5.6]", "values: [2.29]"))
+        first = os.path.join(self.tmp, "first")
+        self.assertEqual(run("sweep", spec, "--out", first, "--no-plots").returncode, 0)
+        state_sh = os.path.join(SRC, "tools", "studies", "reproduction", "state.sh")
+        state = os.path.join(self.tmp, "state")
+        r = subprocess.run(["bash", state_sh, "save", first, state, "--record"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("finished, its record", r.stdout)
+        self.assertEqual(sorted(os.listdir(os.path.join(state, "seed=1_a=2.29"))),
+                         ["analysis", "case.resolved.yaml", "energy.csv.gz", "summary.json"])
+        out = os.path.join(self.tmp, "second")
+        r = subprocess.run(["bash", state_sh, "restore", state, out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        point = os.path.join(out, "points", "seed=1_a=2.29")
+        self.assertFalse(os.path.exists(os.path.join(point, "final_state.csv")))
+        with open(os.path.join(point, "energy.csv"), "rb") as a, \
+             open(os.path.join(first, "points", "seed=1_a=2.29", "energy.csv"), "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        r = run("sweep", spec, "--out", out, "--no-plots", "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("finished, kept", r.stdout)
+        r = run("sweep", spec, "--out", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(rows(os.path.join(out, "sweep.csv")), rows(os.path.join(first, "sweep.csv")))
+        r = run("sweep", spec, "--out", out, "--no-plots", "--reanalyze")
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertEqual(rows(os.path.join(out, "sweep.csv"))[0]["status"][:17], "failed (analysis:")
+        # a finished point's record is rewritten only when the point changed
+        before = digest(state)
+        r = subprocess.run(["bash", state_sh, "save", first, state, "--record"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(digest(state), before)
 
     def test_bad_sweep_files(self):
         out = os.path.join(self.tmp, "out")

@@ -274,6 +274,20 @@ std::vector<Metric> build_metrics(const RunAnalysis& r) {
 
 }  // namespace
 
+std::optional<std::vector<Metric>> stored_analysis(const std::string& dir, const FrameChoice& frame, const Options& o,
+                                                   const EquilibriumOptions& e) {
+  const fs::path d(dir);
+  if (!fs::is_regular_file(d / "case.resolved.yaml")) return std::nullopt;
+  Case c;
+  try {
+    c = read_run_case(d);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  if (!stale_reason(d, analysis_basis(c, last_energy_step(d), frame, o, e)).empty()) return std::nullopt;
+  return read_metrics_csv((d / "analysis" / "metrics.csv").string());
+}
+
 EnergySeries read_energy(const std::string& path) {
   EnergySeries e;
   std::ifstream in(path);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,13 @@ void write_analysis(const RunAnalysis& r, const std::string& out_dir);
 
 // The rows of a metrics.csv written by write_analysis.
 std::vector<Metric> read_metrics_csv(const std::string& path);
+
+// The metrics stored in dir/analysis/ when they are of the state `frame` of the run as it is now (its
+// case, its last energy row) and were made with these options; nothing when there are none or they are
+// of something else. A run folder kept without its final state (a finished sweep point's committed
+// record) is judged by them.
+std::optional<std::vector<Metric>> stored_analysis(const std::string& dir, const FrameChoice& frame, const Options& o,
+                                                   const EquilibriumOptions& e);
 
 // `slagdem analyze`: analyse and write; prints a short summary unless quiet. Returns the exit status.
 int analyze_command(const std::string& dir, const FrameChoice& frame, const Options& o, const EquilibriumOptions& e,

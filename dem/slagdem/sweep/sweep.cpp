@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -870,10 +871,18 @@ int sweep_command(const std::string& spec_path, const Options& o) {
       for (std::size_t k = 0; k < energy[i].time.size(); ++k) energy[i].t_over_tstar[k] = energy[i].time[k] / spec.t_star;
     if (p.status != "finished") continue;
     try {
-      const analysis::RunAnalysis a = analysis::analyze_run(p.dir.string(), {}, o.analysis, o.equilibrium);
-      analysis::write_analysis(a, (p.dir / "analysis").string());
-      metrics[i] = a.metrics;
-      for (const analysis::Metric& m : a.metrics) {
+      // a point's analysis of its final state is kept while the run is as it was analysed (a finished
+      // point restored from its record has no final state, only this analysis)
+      std::optional<std::vector<analysis::Metric>> kept;
+      if (!o.reanalyze) kept = analysis::stored_analysis(p.dir.string(), {}, o.analysis, o.equilibrium);
+      if (kept) {
+        metrics[i] = std::move(*kept);
+      } else {
+        const analysis::RunAnalysis a = analysis::analyze_run(p.dir.string(), {}, o.analysis, o.equilibrium);
+        analysis::write_analysis(a, (p.dir / "analysis").string());
+        metrics[i] = a.metrics;
+      }
+      for (const analysis::Metric& m : metrics[i]) {
         const std::string k = m.group + "." + m.key;
         if (seen_keys.insert(k).second) metric_keys.push_back(k);
       }

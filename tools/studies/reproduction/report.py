@@ -723,6 +723,8 @@ def fill_metrics(st, analyzer, until_plateau=None):
             am = analyzer.final_state(p, st.name)
         if am:
             p.m.update(am)
+        if not finite(p.first_impact):  # a point restored from its record has no wall_impacts.csv
+            p.first_impact = p.m.get("impacts.first_impact_t_over_tstar", NAN)
         p.m["first_impact_t_over_tstar"] = p.first_impact
         if until_plateau and not row_fresh:
             # a run continued until a plateau: finished when the plateau began `after` t* before its end,
@@ -806,10 +808,15 @@ def analyze_t100(st, analyzer, keep_dir=None):
         # fresh: newer than the run's energy.csv and made by an analyze that has every metric used here
         fresh = (os.path.isfile(mc) and mtime(mc) > mtime(os.path.join(p.dir, "energy.csv"))
                  and "layer.azimuthal_cv" in read_metrics_csv(mc))
+        kept = os.path.join(keep_dir, p.name + ".csv") if keep_dir else None
         if not fresh:
             if not analyzer.run(p.dir, out, tstar=100):
-                p.m100_note = "no analysis at t/t* = 100" + (" (--no-analyze)" if not analyzer.enabled else "")
-                continue
+                # a point restored from its record has no frames: the analysis kept beside the results
+                if kept and os.path.isfile(kept) and "layer.azimuthal_cv" in read_metrics_csv(kept):
+                    mc = kept
+                else:
+                    p.m100_note = "no analysis at t/t* = 100" + (" (--no-analyze)" if not analyzer.enabled else "")
+                    continue
         m = read_metrics_csv(mc)
         if not m:
             p.m100_note = "unreadable analysis_t100/metrics.csv"
@@ -819,9 +826,9 @@ def analyze_t100(st, analyzer, keep_dir=None):
             p.m100_note = f"the frame nearest t/t* = 100 is at {g(tf)}"
             continue
         p.m100 = m
-        if keep_dir:  # kept beside the results, so that the report can be made again without the runs
+        if keep_dir and mc != kept:  # kept beside the results, so that the report can be made again without the runs
             os.makedirs(keep_dir, exist_ok=True)
-            shutil.copyfile(mc, os.path.join(keep_dir, p.name + ".csv"))
+            shutil.copyfile(mc, kept)
         # the equilibrium detector reads the whole energy.csv whatever the frame: the same for the final state
         for k, v in m.items():
             if k.startswith("equilibrium.") and not finite(p.m.get(k, NAN)):

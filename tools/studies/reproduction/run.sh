@@ -12,8 +12,10 @@
 #    whose case a finished seed_spread run has — the shipped reading — from a copy of that run);
 # 3. copies sweep.csv, sweep.json and the figures to results/reproduction/STUDY/ (fully_developed also:
 #    `slagdem compare` of its four runs at the state reached, in results/reproduction/fully_developed/compare/),
-#    and saves the states of the long studies' points (fully_developed, sticky_dt, and full_height while unfinished)
-#    into results/reproduction/state/STUDY/; a reading study's points (t/t* <= 150) are rerun instead.
+#    and saves the states of the points into results/reproduction/state/STUDY/ (see state.sh): the long
+#    studies' (fully_developed, sticky_dt, and full_height while unfinished) with checkpoints; a reading
+#    study's as records (a finished point's energy.csv and analyses, about 0.2 MB; an unfinished one's
+#    checkpoint), so that every study continues on another machine.
 # Stop it with Ctrl-C (the running points write checkpoints); run it again to continue.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
@@ -48,12 +50,14 @@ fi
 unfinished=0
 [ -f "$out/sweep.json" ] && grep -q '"status": "\(stopped\|not run\|continued\)' "$out/sweep.json" && unfinished=1
 [ $status -ne 0 ] && unfinished=1
-# the long studies continue across machines; a reading study's points (t/t* <= 150) are rerun instead
-# (sticky_dt's 1e-10 s point is hours of one core: its states are kept, finished or not)
-if { [ "$study" = fully_developed ] || [ "$study" = full_height ] || [ "$study" = sticky_dt ]; } &&
-   { [ $unfinished -eq 1 ] || [ "$study" != full_height ]; }; then
-  # (finished points of the full case and of sticky_dt without their checkpoints: kept, not continued)
-  lean=(); [ "$study" != fully_developed ] && lean=(--lean)
-  "$here/state.sh" save "$out" "$state" "${lean[@]}"
+# every study continues across machines (sticky_dt's 1e-10 s point is hours of one core: its states are
+# kept, finished or not; the full case's finished points without their 12 MB checkpoints)
+if [ "$study" = fully_developed ] || [ "$study" = full_height ] || [ "$study" = sticky_dt ]; then
+  if [ $unfinished -eq 1 ] || [ "$study" != full_height ]; then
+    lean=(); [ "$study" != fully_developed ] && lean=(--lean)
+    "$here/state.sh" save "$out" "$state" "${lean[@]}"
+  fi
+elif [ "$study" != example ]; then
+  "$here/state.sh" save "$out" "$state" --record
 fi
 exit $status

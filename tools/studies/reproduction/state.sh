@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Small, committable states of a sweep's runs, so that a long sweep can be continued on another machine.
 #
-#   tools/studies/reproduction/state.sh save SWEEP_DIR STATE_DIR [--lean]   # run folders -> states
+#   tools/studies/reproduction/state.sh save SWEEP_DIR STATE_DIR [--lean|--record]   # run folders -> states
 #   tools/studies/reproduction/state.sh restore STATE_DIR SWEEP_DIR   # states -> run folders (new ones only)
 #
 # A point's state is what `slagdem restart` needs to continue it exactly: case.resolved.yaml, its newest
@@ -11,10 +11,14 @@
 # The VTK frames are left out (the restored folder lists the frames it has). After `restore`, run the
 # sweep command again: it resumes every point from its checkpoint. --lean: a finished point's state has no
 # checkpoint (the sweep keeps it as finished and analyses its final state; it cannot be continued past its
-# end): for the full case, whose checkpoints are 12 MB.
+# end): for the full case, whose checkpoints are 12 MB. --record: a finished point's state is its record,
+# about 0.2 MB: case.resolved.yaml, summary.json, energy.csv (gzip) and its analyses (analysis/ and, where
+# there is one, analysis_t100/: analysis.json and metrics.csv), no checkpoint and no final state; the
+# sweep keeps it as finished with that analysis, which stays current while the run and the analysis
+# options are as they were (a reading study's points, 150 of them, whose runs end at t/t* = 150).
 set -euo pipefail
-usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR [--lean] | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
-[ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && [ "$4" = --lean ]; } || usage
+usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR [--lean|--record] | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
+[ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && { [ "$4" = --lean ] || [ "$4" = --record ]; }; } || usage
 mode=$1 from=$2 to=$3 lean=${4:-}
 case "$mode" in
   save)
@@ -22,6 +26,31 @@ case "$mode" in
     mkdir -p "$to"
     for p in "$from"/points/*/; do
       p=${p%/}; name=$(basename "$p")
+      [ -f "$p/case.resolved.yaml" ] || { echo "state: $name: not a run folder, skipped"; continue; }
+      status=$(/usr/bin/python3 -c 'import json,sys
+try:
+    print(next(q["status"] for q in json.load(open(sys.argv[1]))["points"] if q["name"] == sys.argv[2]))
+except Exception:
+    print("")' "$from/sweep.json" "$name")
+      if [ "$lean" = --record ] && [ "$status" = finished ] && [ -f "$p/summary.json" ] &&
+         [ -f "$p/analysis/analysis.json" ] && [ -f "$p/analysis/metrics.csv" ]; then
+        # a finished point's record: what the sweep keeps it by and the report reads
+        if [ -f "$to/$name/summary.json" ] && [ ! -d "$to/$name/checkpoints" ] &&
+           cmp -s "$p/summary.json" "$to/$name/summary.json" && cmp -s "$p/analysis/metrics.csv" "$to/$name/analysis/metrics.csv"; then
+          continue  # recorded already (unchanged: the same summary and analysis)
+        fi
+        tmp="$to/.$name.tmp"; rm -rf "$tmp"; mkdir -p "$tmp"
+        cp "$p/case.resolved.yaml" "$p/summary.json" "$tmp/"
+        gzip -9 -n -c "$p/energy.csv" > "$tmp/energy.csv.gz"
+        for a in analysis analysis_t100; do
+          if [ -f "$p/$a/analysis.json" ] && [ -f "$p/$a/metrics.csv" ]; then
+            mkdir -p "$tmp/$a"; cp "$p/$a/analysis.json" "$p/$a/metrics.csv" "$tmp/$a/"
+          fi
+        done
+        rm -rf "${to:?}/$name"; mv "$tmp" "$to/$name"
+        echo "state: $name: finished, its record ($(du -sh "$to/$name" | cut -f1))"
+        continue
+      fi
       ck=$(ls "$p"/checkpoints/*.ckpt 2>/dev/null | sort | tail -1 || true)
       [ -n "$ck" ] || { echo "state: $name: no checkpoint yet, skipped"; continue; }
       tmp="$to/.$name.tmp"; rm -rf "$tmp"; mkdir -p "$tmp/checkpoints"
@@ -29,11 +58,6 @@ case "$mode" in
       cp "$ck" "$tmp/checkpoints/"
       gzip -9 -c "$p/energy.csv" > "$tmp/energy.csv.gz"
       # a point the sweep counts finished keeps what `analyze` reads; an unfinished one only what continues it
-      status=$(/usr/bin/python3 -c 'import json,sys
-try:
-    print(next(q["status"] for q in json.load(open(sys.argv[1]))["points"] if q["name"] == sys.argv[2]))
-except Exception:
-    print("")' "$from/sweep.json" "$name")
       # (or a point whose summary is of its newest checkpoint: it ended there, e.g. after a stopped sweep)
       at_end=$(/usr/bin/python3 -c 'import json,re,sys
 try:
@@ -61,6 +85,8 @@ except Exception:
       gzip -dc "$s/energy.csv.gz" > "$tmp/energy.csv"
       for f in summary.json; do [ -f "$s/$f" ] && cp "$s/$f" "$tmp/"; done
       for f in final_state.csv wall_impacts.csv; do [ -f "$s/$f.gz" ] && gzip -dc "$s/$f.gz" > "$tmp/$f"; done
+      # (a record's analyses: copied after energy.csv, so that they are not older than it)
+      for a in analysis analysis_t100; do [ -d "$s/$a" ] && cp -r "$s/$a" "$tmp/"; done
       mv "$tmp" "$d"
       echo "state: $name restored into $d"
     done ;;
