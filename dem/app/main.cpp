@@ -205,6 +205,7 @@ int slagdem_main(int argc, char** argv) {
                 "write sweep.csv, sweep.json and the figures of the points as they are (finished, stopped, not run); "
                 "run nothing");
   swc->add_option("--reuse", sw.reuse, "another sweep folder: its finished points of the same case (name and end aside) are copied in (repeatable)");
+  swc->add_option("--defer", sw.defer, "a point to run or resume after the others (repeatable)");
   swc->add_flag("--reanalyze", sw.reanalyze,
                 "analyse every finished point again (default: a point whose stored analysis is not of its run as it is "
                 "now, or was made with other analysis options)");

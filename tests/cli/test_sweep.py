@@ -261,11 +261,35 @@ zip: [[case, e_w]]
         r = run("sweep", spec, "--out", out, "--no-plots", "--reanalyze")
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertEqual(rows(os.path.join(out, "sweep.csv"))[0]["status"][:17], "failed (analysis:")
+        # a record serves another sweep's point of the same case (--reuse), as a finished run does
+        other = self.write(SMALL.replace("{key: particles.insertion.seed, values: [1, 2]}",
+                                         "{key: particles.insertion.seed, name: s, values: [1]}")
+                           .replace("values: [2.29, 5.6]", "values: [2.29]"), "other.yaml")
+        third = os.path.join(self.tmp, "third")
+        r = run("sweep", other, "--out", third, "--no-plots", "--reuse", first)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("sweep", other, "--out", os.path.join(self.tmp, "fourth"), "--no-plots", "--reuse", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("starts as", r.stdout)
+        self.assertEqual(rows(os.path.join(self.tmp, "fourth", "sweep.csv")), rows(os.path.join(third, "sweep.csv")))
         # a finished point's record is rewritten only when the point changed
         before = digest(state)
         r = subprocess.run(["bash", state_sh, "save", first, state, "--record"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(digest(state), before)
+
+    def test_deferred_points_run_last(self):
+        spec = self.write(SMALL)
+        out = os.path.join(self.tmp, "out")
+        r = run("sweep", spec, "--out", out, "--no-plots", "-j", "1", "--defer", "seed=1_a=2.29", "--defer", "seed=1_a=5.6")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        started = re.findall(r"^sweep: run (\S+)$", r.stdout, re.M)
+        self.assertEqual(started, ["seed=2_a=2.29", "seed=2_a=5.6", "seed=1_a=2.29", "seed=1_a=5.6"])
+        bad = os.path.join(self.tmp, "bad")
+        r = run("sweep", spec, "--out", bad, "--defer", "seed=3_a=2.29")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--defer seed=3_a=2.29: no point of that name", r.stderr)
+        self.assertFalse(os.path.exists(bad))
 
     def test_bad_sweep_files(self):
         out = os.path.join(self.tmp, "out")

@@ -583,6 +583,11 @@ int sweep_command(const std::string& spec_path, const Options& o) {
   if (fs::exists(out) && !fs::is_directory(out))
     throw InputError(fmt::format("{}: --out: exists and is not a folder; give a sweep folder", o.out));
   if (o.mpi < 1) throw InputError("--mpi: expected a number of processes >= 1");
+  const std::set<std::string> deferred(o.defer.begin(), o.defer.end());
+  for (const std::string& n : deferred)
+    if (std::none_of(points.begin(), points.end(), [&](const Point& p) { return p.name == n; }))
+      throw InputError(fmt::format("--defer {}: no point of that name in {} (its points are named as in DIR/points/)",
+                                   n, spec.path));
 
   // finished runs of other sweeps, by their case without name and end (--reuse)
   std::map<std::string, fs::path> reusable;
@@ -594,7 +599,8 @@ int sweep_command(const std::string& spec_path, const Options& o) {
     for (const auto& e : fs::directory_iterator(fs::path(r) / "points", ec)) dirs.push_back(e.path());
     std::sort(dirs.begin(), dirs.end());
     for (const fs::path& d : dirs) {
-      if (summary_end(d).steps < 0 || !has_checkpoint(d)) continue;
+      // (a finished run kept as its record, without a checkpoint, serves points that end where it ended)
+      if (summary_end(d).steps < 0) continue;
       try {
         reusable.emplace(io::write_case_yaml(without_end(io::read_case((d / "case.resolved.yaml").string()))), d);
       } catch (const InputError&) {
@@ -626,7 +632,8 @@ int sweep_command(const std::string& spec_path, const Options& o) {
     fs::path have_dir = pl.dir;
     if (!fs::exists(pl.dir, ec)) {
       const auto it = reusable.find(io::write_case_yaml(without_end(c)));
-      if (it != reusable.end()) have_dir = pl.copy_from = it->second;
+      if (it != reusable.end() && (has_checkpoint(it->second) || summary_end(it->second).steps >= pl.target_steps))
+        have_dir = pl.copy_from = it->second;
     }
     if (!fs::exists(have_dir, ec)) {
       pl.action = Action::run;
@@ -735,7 +742,10 @@ int sweep_command(const std::string& spec_path, const Options& o) {
 
   std::vector<Child> running;
   std::deque<std::size_t> queue;
-  for (std::size_t i = 0; i < plans.size(); ++i) queue.push_back(i);
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    if (!deferred.count(plans[i].point.name)) queue.push_back(i);
+  for (std::size_t i = 0; i < plans.size(); ++i)  // --defer: after the others
+    if (deferred.count(plans[i].point.name)) queue.push_back(i);
   std::size_t failed = 0;
   for (Plan& p : plans)
     if (p.action == Action::keep) p.status = "finished";

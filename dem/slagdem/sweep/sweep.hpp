@@ -76,6 +76,7 @@ struct Options {
   bool dry_run = false;   // list the points and what would be done, run nothing
   bool table_only = false;  // sweep.csv, sweep.json and the figures of the points as they are; run nothing
   std::vector<std::string> reuse;  // sweep folders whose finished points of the same case are copied in
+  std::vector<std::string> defer;  // points run or resumed after the others
   bool reanalyze = false;  // analyse every finished point again (default: only those whose stored analysis is stale)
   analysis::Options analysis;
   analysis::EquilibriumOptions equilibrium;

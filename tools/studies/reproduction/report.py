@@ -600,8 +600,14 @@ def load_study(name, runs_dir, results_dir):
         st.sweep_csv = sc
         _, rr = read_csv_dicts(sc)
         rows = {r["point"]: r for r in rr if "point" in r}
+    # points finished on another machine: their rows of the committed sweep.csv stand for them while
+    # their run folders are not here (or are being run again)
+    committed = {}
+    csc = os.path.join(cdir, "sweep.csv")
+    if st.kind == "runs" and os.path.isfile(csc):
+        committed = {r["point"]: r for r in read_csv_dicts(csc)[1] if r.get("status") == "finished"}
     names = list(st.spec["point_names"]) if st.spec else []
-    for n in rows:
+    for n in list(rows) + list(committed):
         if n not in names:
             names.append(n)
     pdir = os.path.join(st.folder, "points")
@@ -613,6 +619,7 @@ def load_study(name, runs_dir, results_dir):
                 names.append(d)
     st.total = len(names)
     t_star = st.spec["t_star"] if st.spec and finite(st.spec.get("t_star")) and st.spec["t_star"] > 0 else None
+    n_committed = 0
     for n in names:
         p = Point(n)
         p.t_star_override = t_star
@@ -632,6 +639,9 @@ def load_study(name, runs_dir, results_dir):
         elif p.row is not None:
             p.finished = p.row.get("status") == "finished"
             p.state = p.row.get("status") or "unknown"
+        if not p.finished and n in committed:
+            p.dir, p.summary, p.row, p.finished, p.state = None, None, committed[n], True, "finished"
+            n_committed += 1
         p.case = p.values.get("case", "")
         p.regime = REGIME_OF_CASE.get(p.case, p.case)
         seed_axis = next((a["name"] for a in axes if a["replicate"] or a["key"] == SEED_KEY), "seed")
@@ -641,6 +651,9 @@ def load_study(name, runs_dir, results_dir):
         st.points.append(p)
     if st.kind == "runs" and st.sweep_csv is None:
         st.notes.append("sweep.csv not written yet: points read from their folders")
+    if n_committed:
+        st.notes.append(f"{n_committed} finished point(s) read from {relpath(csc)}: run on another machine, "
+                        "their run folders are not here")
     return st
 
 
@@ -789,10 +802,10 @@ def fill_metrics(st, analyzer, until_plateau=None):
 
 
 def t100_from_results(st, keep_dir):
-    """seed_spread without its runs: the analyses at t/t* = 100 kept in results/reproduction/seed_spread/analysis_t100/."""
+    """Points without their run folder: the analyses at t/t* = 100 kept in results/reproduction/<study>/analysis_t100/."""
     for p in st.points:
         path = os.path.join(keep_dir, p.name + ".csv")
-        if p.finished and os.path.isfile(path):
+        if p.finished and not p.dir and os.path.isfile(path):
             m = read_metrics_csv(path)
             if m:
                 p.m100 = m
@@ -1846,10 +1859,10 @@ def main():
                          ((100.0, 2000.0) if name == "fully_developed" else None))
             if name in ("seed_spread", "full_height"):  # the layers at t/t* = 100, kept beside the results
                 keep = os.path.join(results_dir, name, "analysis_t100")
+                # (points without their folder here: the analyses kept beside the results)
+                t100_from_results(st, keep)
                 if st.kind == "runs":
                     analyze_t100(st, analyzer, keep)
-                else:
-                    t100_from_results(st, keep)
             if name == "seed_spread":
                 pre_impact_identity(st)
     finally:

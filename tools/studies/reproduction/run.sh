@@ -9,8 +9,10 @@
 #    runs/reproduction/STUDY/ for points that are not there yet;
 # 2. runs `slagdem sweep tools/studies/reproduction/STUDY.yaml --out runs/reproduction/STUDY --reuse
 #    runs/reproduction/seed_spread` (it keeps finished points, resumes stopped ones, and starts a point
-#    whose case a finished seed_spread run has — the shipped reading — from a copy of that run);
-# 3. copies sweep.csv, sweep.json and the figures to results/reproduction/STUDY/ (fully_developed also:
+#    whose case a finished seed_spread run has — the shipped reading — from a copy of that run; points
+#    whose committed rows say finished but that are not here run last);
+# 3. copies sweep.csv (keeping the committed rows of points finished on another machine and not here,
+#    committed_rows.py), sweep.json and the figures to results/reproduction/STUDY/ (fully_developed also:
 #    `slagdem compare` of its four runs at the state reached, in results/reproduction/fully_developed/compare/),
 #    and saves the states of the points into results/reproduction/state/STUDY/ (see state.sh): the long
 #    studies' (fully_developed, sticky_dt, and full_height while unfinished) with checkpoints; a reading
@@ -31,12 +33,18 @@ mkdir -p "$out/points"
 [ -d "$state" ] && "$here/state.sh" restore "$state" "$out"
 reuse=()
 [ "$study" != seed_spread ] && [ -d runs/reproduction/seed_spread/points ] && reuse=(--reuse runs/reproduction/seed_spread)
+# points finished on another machine before their records were kept: their committed rows stand for
+# them (report.py), and they are run again after the others
+defer=()
+while read -r p; do [ -n "$p" ] && defer+=(--defer "$p"); done < <(/usr/bin/python3 "$here/committed_rows.py" defer "$res/sweep.csv" "$out/points")
 status=0
-"$SLAGDEM" sweep "$here/$study.yaml" --out "$out" "${reuse[@]}" "$@" || status=$?
+"$SLAGDEM" sweep "$here/$study.yaml" --out "$out" "${reuse[@]}" "${defer[@]}" "$@" || status=$?
 mkdir -p "$res"
-for f in "$out"/sweep.csv "$out"/sweep.json "$out"/*.png "$out"/k_star_*.csv "$out"/metrics_vs_*.csv; do
+for f in "$out"/sweep.json "$out"/*.png "$out"/k_star_*.csv "$out"/metrics_vs_*.csv; do
   [ -f "$f" ] && cp "$f" "$res/"
 done
+# sweep.csv: the committed rows of points finished elsewhere and not (yet) here are kept
+[ -f "$out/sweep.csv" ] && /usr/bin/python3 "$here/committed_rows.py" merge "$out/sweep.csv" "$res/sweep.csv"
 if [ "$study" = fully_developed ]; then
   # the study's Figs. 6-8: K* to the end, top views and wall close-ups at the state reached
   dirs=(); labels=()

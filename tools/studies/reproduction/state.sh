@@ -26,6 +26,7 @@ case "$mode" in
     mkdir -p "$to"
     for p in "$from"/points/*/; do
       p=${p%/}; name=$(basename "$p")
+      [ -d "$p" ] || continue  # (no points yet)
       [ -f "$p/case.resolved.yaml" ] || { echo "state: $name: not a run folder, skipped"; continue; }
       status=$(/usr/bin/python3 -c 'import json,sys
 try:
