@@ -244,6 +244,12 @@ zip: [[case, e_w]]
         self.assertIn("finished, its record", r.stdout)
         self.assertEqual(sorted(os.listdir(os.path.join(state, "seed=1_a=2.29"))),
                          ["analysis", "case.resolved.yaml", "energy.csv.gz", "summary.json"])
+        # an empty state folder (a study with no points yet) restores nothing, without an error
+        os.makedirs(os.path.join(self.tmp, "empty"))
+        r = subprocess.run(["bash", state_sh, "restore", os.path.join(self.tmp, "empty"), os.path.join(self.tmp, "none")],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(os.listdir(os.path.join(self.tmp, "none", "points")), [])
         out = os.path.join(self.tmp, "second")
         r = subprocess.run(["bash", state_sh, "restore", state, out], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)

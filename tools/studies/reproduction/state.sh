@@ -79,6 +79,7 @@ except Exception:
     mkdir -p "$to/points"
     for s in "$from"/*/; do
       s=${s%/}; name=$(basename "$s"); d="$to/points/$name"
+      [ -d "$s" ] || continue  # (no states yet)
       if [ -e "$d" ]; then echo "state: $name: $d exists, kept"; continue; fi
       tmp="$to/points/.$name.tmp"; rm -rf "$tmp"; mkdir -p "$tmp/checkpoints"
       cp "$s/case.resolved.yaml" "$tmp/"
