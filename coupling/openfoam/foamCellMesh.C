@@ -129,6 +129,12 @@ foamCellMesh::foamCellMesh(const fvMesh& mesh, const word& wallPatch)
     (void)mesh.cellTree();
 }
 
+std::vector<foamCellMesh::Vec3> foamCellMesh::periodic_translations() const
+{
+    if (!periodicZ_) return {};
+    return {Vec3(0.0, 0.0, zMax_ - zMin_)};
+}
+
 double foamCellMesh::cell_volume(CellId c) const
 {
     return globalV_[label(c)];

@@ -76,6 +76,8 @@ public:
     CellId find_cell_near(const Vec3& x, CellId hint) const override;
     void find_remote(const std::vector<Vec3>& x, std::vector<CellId>& cell) const override;
     const ::slagdem::coupling::Processes& processes() const override { return procs_; }
+    //- (0, 0, zMax - zMin) when z is periodic
+    std::vector<Vec3> periodic_translations() const override;
 
     //- The global id of each of this processor's cells
     const labelList& globalCell() const { return globalCell_; }

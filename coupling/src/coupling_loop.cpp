@@ -2,6 +2,7 @@
 #include "slagdem/coupling/coupling_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <sstream>
 #include <string>
@@ -71,6 +72,9 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
     throw std::invalid_argument("coupling: dem_steps_per_drag must be >= 1 and divide dem_steps_per_gas_step");
   if (!(settings_.gas.density > 0.0) || !(settings_.gas.viscosity > 0.0))
     throw std::invalid_argument("coupling: need gas density > 0 and viscosity > 0");
+  if (!(settings_.smoothing_length >= 0.0) || !std::isfinite(settings_.smoothing_length))
+    throw std::invalid_argument("coupling: the void fraction's smoothing length must be >= 0 [m] (0: none)");
+  if (settings_.smoothing_length > 0.0) smoothing_ = std::make_unique<SolidSmoothing>(mesh_, settings_.smoothing_length);
   by_id_ = mesh_.processes().parallel();
   if (by_id_) {
     const ParticleArrays p = dem_.particles();
@@ -104,11 +108,11 @@ void CouplingLoop::refresh_void_fraction() {
     const std::size_t k = key(p, i);
     if (k < cell_of_key_.size()) hints_[i] = cell_of_key_[k];
   }
-  compute_void_fraction(mesh_, settings_.void_fraction, p, vf_, hints_.data());
+  compute_void_fraction(mesh_, settings_.void_fraction, p, vf_, hints_.data(), smoothing_.get());
   if (!(vf_.min_alpha > 0.0)) {
     std::ostringstream s;
     s << "coupling: the particles' volume exceeds the volume of gas cell " << vf_.min_alpha_cell
-      << " (alpha = " << vf_.min_alpha << "); use a coarser gas mesh or the 'divided' void fraction";
+      << " (alpha = " << vf_.min_alpha << "); use a coarser gas mesh, the 'divided' void fraction or a longer smoothing length";
     throw std::runtime_error(s.str());
   }
   if (!by_id_) {

@@ -95,6 +95,17 @@ Vec3 CartesianMesh::cell_centre(CellId c) const {
   return Vec3(lo_[0] + (i + 0.5) * h_[0], lo_[1] + (j + 0.5) * h_[1], lo_[2] + (k + 0.5) * h_[2]);
 }
 
+std::vector<Vec3> CartesianMesh::periodic_translations() const {
+  std::vector<Vec3> t;
+  for (int d = 0; d < 3; ++d)
+    if (periodic_[static_cast<std::size_t>(d)]) {
+      Vec3 e = Vec3::Zero();
+      e[d] = hi_[d] - lo_[d];
+      t.push_back(e);
+    }
+  return t;
+}
+
 CellId CartesianMesh::find_cell(const Vec3& x) const {
   int q[3];
   for (int d = 0; d < 3; ++d) {

@@ -7,6 +7,7 @@
 #include "HashTable.H"
 #include "OSspecific.H"
 
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -223,7 +224,7 @@ const Enum<cpl::InteractionModel> couplingProperties::momentumForms
 );
 const wordList couplingProperties::entryNames(
     {"demCase", "coupling", "dragLaw", "voidFraction", "couplingInterval", "momentumForm",
-     "alphaMin", "swirl", "demOutput", "dragInterval"});
+     "alphaMin", "smoothingLength", "swirl", "demOutput", "dragInterval"});
 const wordList couplingProperties::swirlEntryNames(
     {"type", "Utheta", "Uz", "force", "axialForce", "relaxation"});
 
@@ -298,6 +299,15 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
         FatalIOErrorInFunction(dict)
             << "entry 'alphaMin' (the smallest gas volume fraction) must lie in (0, 1), not "
             << alphaMin_ << nl << exit(FatalIOError);
+    }
+
+    smoothingLength_ = dict.get<scalar>("smoothingLength");
+    if (!(smoothingLength_ >= 0) || !std::isfinite(smoothingLength_))
+    {
+        FatalIOErrorInFunction(dict)
+            << "entry 'smoothingLength' (sigma of the void fraction's Gaussian smoothing, in m)"
+            << " must be a length >= 0 (0: no smoothing), not " << smoothingLength_ << nl
+            << exit(FatalIOError);
     }
 
     const Time& runTime = mesh.time();

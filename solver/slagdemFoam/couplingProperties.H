@@ -53,6 +53,7 @@ private:
     label dragInterval_;
     ::slagdem::coupling::InteractionModel form_;
     scalar alphaMin_;
+    scalar smoothingLength_;
 
     //- Refuse entries that are not in the list of known ones
     static void checkKnown(const dictionary& dict, const wordList& known);
@@ -81,6 +82,8 @@ public:
     ::slagdem::coupling::InteractionModel form() const { return form_; }
     const word& formName() const { return momentumForms[form_]; }
     scalar alphaMin() const { return alphaMin_; }
+    //- sigma [m] of the Gaussian smoothing of the particles' solid volume (0: none)
+    scalar smoothingLength() const { return smoothingLength_; }
     const dictionary& swirlDict() const { return subDict("swirl"); }
 
     //- The gas step of a coupled run: couplingInterval DEM steps of demDt (time.dt of the DEM

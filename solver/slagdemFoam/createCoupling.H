@@ -134,6 +134,7 @@ if (coupling.coupling() != Foam::slagdem::couplingProperties::couplingMode::none
     settings.drag_law = coupling.dragLaw();
     settings.model = coupling.form();
     settings.void_fraction = coupling.voidFraction();
+    settings.smoothing_length = coupling.smoothingLength();
     settings.interpolation = ::slagdem::coupling::Interpolation::Cell;
     settings.two_way = coupling.coupling() == Foam::slagdem::couplingProperties::couplingMode::twoWay;
     settings.dem_steps_per_gas_step = coupling.couplingInterval();

@@ -28,7 +28,8 @@ Info<< "Coupling: " << coupling.couplingName() << ", DEM case " << coupling.demC
     << ", drag law " << coupling.dragLaw() << ", void fraction " << coupling.voidFractionName()
     << ", " << coupling.couplingInterval() << " DEM steps per gas step, momentum form "
     << coupling.formName()
-    << ", alphaMin " << coupling.alphaMin() << nl << endl;
+    << ", alphaMin " << coupling.alphaMin() << ", smoothing length " << coupling.smoothingLength()
+    << " m" << nl << endl;
 
 singlePhaseTransportModel laminarTransport(U, phi);
 const dimensionedScalar rhoGas("rho", dimDensity, laminarTransport);

@@ -1,9 +1,14 @@
 // Void fraction: the particles' volume is conserved on the cells (sum (1 - alpha) V = sum V_p) for
 // both models, on a Cartesian box and on the cylinder slice with particles at the wall; the
-// 'divided' split puts the right share into each cell.
+// 'divided' split puts the right share into each cell; the kernel smoothing of the solid volume is its
+// formula, keeps the volume, and turns a point solid into the filter's Gaussian.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -148,6 +153,124 @@ TEST(VoidFraction, ParticleOutsideTheMeshIsAnError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("particle 1"), std::string::npos) << e.what();
   }
+}
+
+// The smoothed solid volume of a direct evaluation of SolidSmoothing's formula (every pair of cells,
+// every image within reach; no buckets).
+std::vector<double> smoothed_directly(const CellMesh& mesh, double sigma, const std::vector<double>& s) {
+  const std::size_t n = mesh.n_cells();
+  const double cut2 = 9.0 * sigma * sigma;
+  std::vector<Vec3> images{Vec3::Zero()};
+  for (const Vec3& t : mesh.periodic_translations()) {
+    std::vector<Vec3> more;
+    for (const Vec3& b : images)
+      for (int k = -20; k <= 20; ++k) more.push_back(b + static_cast<double>(k) * t);
+    images.swap(more);
+  }
+  std::vector<double> out(n, 0.0), g(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3 xj = mesh.cell_centre(static_cast<CellId>(j));
+    double norm = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      g[i] = 0.0;
+      for (const Vec3& t : images) {
+        const double d2 = (mesh.cell_centre(static_cast<CellId>(i)) - xj - t).squaredNorm();
+        if (d2 < cut2) g[i] += std::exp(-d2 / (2.0 * sigma * sigma));
+      }
+      norm += mesh.cell_volume(static_cast<CellId>(i)) * g[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) out[i] += mesh.cell_volume(static_cast<CellId>(i)) * g[i] / norm * s[j];
+  }
+  return out;
+}
+
+double total(const std::vector<double>& v) {
+  double t = 0.0;
+  for (double x : v) t += x;
+  return t;
+}
+
+// On the cylinder slice (cells of unequal volume, periodic in z with two layers, so that images count)
+// the smoothed solid volume is the formula's, and the solid volume is kept.
+TEST(VoidFractionSmoothing, IsTheKernelFormulaOnTheCylinderSlice) {
+  const CylinderSliceMesh mesh(0.02, 0.0, 1e-3, 12, 24, 2);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<double> s(mesh.n_cells());
+  for (std::size_t c = 0; c < s.size(); ++c) s[c] = u01(rng) < 0.3 ? u01(rng) * mesh.cell_volume(static_cast<CellId>(c)) : 0.0;
+  for (const double sigma : {3.7e-4, 1.3e-3, 4.1e-3}) {  // (no centre at exactly 3 sigma from another)
+    const SolidSmoothing sm(mesh, sigma);
+    std::vector<double> got = s;
+    sm.apply(got);
+    const std::vector<double> want = smoothed_directly(mesh, sigma, s);
+    double worst = 0.0;
+    for (std::size_t c = 0; c < s.size(); ++c) {
+      EXPECT_GE(got[c], 0.0);
+      worst = std::max(worst, std::abs(got[c] - want[c]) / mesh.cell_volume(static_cast<CellId>(c)));
+    }
+    EXPECT_LT(worst, 1e-12) << "sigma " << sigma;
+    EXPECT_NEAR(total(got) / total(s), 1.0, 1e-13) << "sigma " << sigma;
+  }
+}
+
+// A point solid volume on a uniform periodic mesh becomes the Gaussian of the filter: the solid
+// fraction falls as exp(-d^2 / (2 sigma^2)) with the distance d of the cell centres, its peak is
+// S / sum_k V_k G (the Gaussian's integral (2 pi sigma^2)^(3/2) times 0.970709, the share of a 3-D
+// Gaussian within 3 sigma, up to the lattice's discretisation), the same across the periodic faces
+// as inside, and a uniform solid fraction stays uniform.
+TEST(VoidFractionSmoothing, PointSolidBecomesTheFiltersGaussian) {
+  const double h = 2.5e-4, sigma = 5.3e-4;  // 16 cells of h ~ sigma / 2 per side (no centre at exactly 3 sigma)
+  const int n = 16;
+  const CartesianMesh mesh(Vec3(0, 0, 0), Vec3(n * h, n * h, n * h), {n, n, n}, {true, true, true});
+  const SolidSmoothing sm(mesh, sigma);
+  const double vc = h * h * h, S = 1e-12;
+  std::vector<double> s(mesh.n_cells(), 0.0);
+  const CellId j = mesh.index(0, 5, 7);  // on the x = 0 face: its kernel reaches across it
+  s[static_cast<std::size_t>(j)] = S;
+  sm.apply(s);
+  const double peak = s[static_cast<std::size_t>(j)] / vc;
+  const double pi = 3.14159265358979323846;
+  EXPECT_NEAR(peak * std::pow(2.0 * pi * sigma * sigma, 1.5) * 0.970709 / S, 1.0, 0.03);
+  for (const auto& [i, jj, k] : {std::array<int, 3>{1, 5, 7}, {n - 1, 5, 7}, {2, 6, 7}, {n - 2, 4, 8}, {0, 5, 10}, {3, 3, 5}}) {
+    const Vec3 d((i > n / 2 ? i - n : i) * h, (jj - 5) * h, (k - 7) * h);
+    EXPECT_NEAR(s[static_cast<std::size_t>(mesh.index(i, jj, k))] / vc / peak, std::exp(-d.squaredNorm() / (2.0 * sigma * sigma)), 1e-12)
+        << i << " " << jj << " " << k;
+  }
+  EXPECT_EQ(s[static_cast<std::size_t>(mesh.index(8, 5, 7))], 0.0);  // 8 cells = 3.8 sigma away: beyond the kernel
+  std::vector<double> u(mesh.n_cells(), 0.3 * vc);
+  sm.apply(u);
+  for (double x : u) ASSERT_NEAR(x / vc, 0.3, 1e-13);
+}
+
+// A kernel width that is not a length > 0 is refused.
+TEST(VoidFractionSmoothing, RefusesAWidthThatIsNotALength) {
+  const CartesianMesh mesh(Vec3(0, 0, 0), Vec3(1e-3, 1e-3, 1e-3), {2, 2, 2}, {false, false, true});
+  for (const double bad : {0.0, -1e-3, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(SolidSmoothing(mesh, bad), std::invalid_argument) << bad;
+}
+
+// compute_void_fraction with a smoothing: alpha is that of the smoothed solid volume, which keeps
+// the particles' volume.
+TEST(VoidFractionSmoothing, AlphaOfTheSmoothedSolid) {
+  const CylinderSliceMesh mesh(0.02, 0.0, 1e-3, 16, 48, 1);
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Cloud cl;
+  for (int i = 0; i < 4000; ++i) {
+    const double rho = 0.004 * std::sqrt(u01(rng)), th = 6.283185307179586 * u01(rng);
+    cl.add(Vec3(rho * std::cos(th), rho * std::sin(th), 1e-3 * u01(rng)), 5e-5);
+  }
+  const SolidSmoothing sm(mesh, 1.3e-3);
+  VoidFraction raw, smooth;
+  compute_void_fraction(mesh, VoidFractionModel::Divided, cl.view(), raw);
+  compute_void_fraction(mesh, VoidFractionModel::Divided, cl.view(), smooth, nullptr, &sm);
+  std::vector<double> want = raw.solid_volume;
+  sm.apply(want);
+  for (std::size_t c = 0; c < mesh.n_cells(); ++c)
+    ASSERT_NEAR(1.0 - smooth.alpha[c], want[c] / mesh.cell_volume(static_cast<CellId>(c)), 1e-15);
+  EXPECT_NEAR(solid_on_cells(mesh, smooth) / cl.volume(), 1.0, 1e-12);
+  EXPECT_GT(smooth.min_alpha, raw.min_alpha);
+  EXPECT_EQ(smooth.particle_cell, raw.particle_cell);
 }
 
 }  // namespace

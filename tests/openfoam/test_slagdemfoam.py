@@ -15,6 +15,7 @@ Errors are L2 norms over the cells (volume-weighted): |u - u_exact|_2 / |u_exact
 """
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -262,6 +263,11 @@ class BadInput(unittest.TestCase):
         out = self.run_with("voidfraction", self.sub("centre;", "bigParticle;"))
         self.assertIn("entry 'voidFraction': unknown choice 'bigParticle'", out)
         self.assertIn("valid choices for voidFraction: centre divided", out)
+
+    def test_negative_smoothing_length(self):
+        out = self.run_with("smoothing", lambda t: re.sub(r"smoothingLength\s+[^;]*;", "smoothingLength  -1e-3;", t, count=1))
+        self.assertIn("entry 'smoothingLength' (sigma of the void fraction's Gaussian smoothing, in m) must be a "
+                      "length >= 0 (0: no smoothing), not -0.001", out)
 
     def test_unknown_coupling_mode(self):
         out = self.run_with("coupling", self.sub("coupling         none;", "coupling         both;"))

@@ -8,7 +8,8 @@
         [--swirl meanVelocity --utheta 5 [--uz 0]] | [--swirl fixedForce --force 1]
         [--dt 1e-4 --end-time 0.01 --write-interval 0.01]
         [--coupling none --drag-law SchillerNaumann --void-fraction centre
-         --coupling-interval 100 --momentum-form B --alpha-min 0.3 --dem-case dem.yaml]
+         --coupling-interval 100 --momentum-form B --alpha-min 0.3 --smoothing-length SIGMA
+         --dem-case dem.yaml]
         [--alpha 1.0] [--ksl 0]
 
 Then, in DIR:  blockMesh && slagdemFoam   (with WM_PROJECT_DIR=/usr/share/openfoam, see
@@ -53,6 +54,12 @@ def field(path, obj, cls, dims, internal, wall):
     foam_file(path, cls, obj, body)
 
 
+def smoothing_length(a):
+    """sigma of the solid volume's Gaussian smoothing: --smoothing-length, else half the cell size
+    (the cell-scale imprint of the mesh then damped by exp(-2 pi^2 sigma^2 / h^2) = 0.7 %)."""
+    return a.smoothing_length if a.smoothing_length is not None else 0.5 * a.cell_size
+
+
 def coupling_properties(a):
     swirl = [f"    type        {a.swirl};"]
     if a.swirl == "meanVelocity":
@@ -73,7 +80,8 @@ def coupling_properties(a):
         f"couplingInterval {a.coupling_interval};        // DEM steps per gas step: deltaT = couplingInterval x time.dt of demCase\n"
         f"dragInterval     {a.drag_interval};        // DEM steps per drag evaluation (divides couplingInterval)\n"
         f"momentumForm     {a.momentum_form};          // A: -alpha grad(p), B: -grad(p) (Zhou et al. 2010)\n"
-        f"alphaMin         {a.alpha_min:.12g};\n\n"
+        f"alphaMin         {a.alpha_min:.12g};\n"
+        f"smoothingLength  {smoothing_length(a):.12g};  // sigma [m] of the void fraction's Gaussian smoothing (0: none)\n\n"
         "swirl\n{\n" + "\n".join(swirl) + "\n}\n")
 
 
@@ -261,6 +269,8 @@ def parser():
     ap.add_argument("--drag-interval", type=int, default=1)
     ap.add_argument("--momentum-form", default="B")
     ap.add_argument("--alpha-min", type=float, default=0.3)
+    ap.add_argument("--smoothing-length", type=float, default=None,
+                    help="sigma [m] of the void fraction's Gaussian smoothing (default: half --cell-size; 0: none)")
     ap.add_argument("--alpha", type=float, default=None, help="uniform gas volume fraction")
     ap.add_argument("--ksl", type=float, default=None, help="uniform K_sl [kg/(m^3 s)]")
     return ap
@@ -268,6 +278,10 @@ def parser():
 
 def main(argv=None):
     a = parser().parse_args(argv)
+    if a.smoothing_length is not None and not (a.smoothing_length >= 0 and math.isfinite(a.smoothing_length)):
+        print(f"make_case: --smoothing-length: expected a length >= 0 in m (0: no smoothing), got {a.smoothing_length:g}",
+              file=sys.stderr)
+        return 2
     try:
         layout = cylinder_mesh.layout(a.radius, a.height, a.cell_size, a.wall_grading, a.core,
                                       a.core_bulge)

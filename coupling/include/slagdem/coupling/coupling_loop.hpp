@@ -52,6 +52,8 @@ struct CouplingSettings {
   std::string drag_law = "DiFelice";  // one of drag_law_names()
   InteractionModel model = InteractionModel::B;
   VoidFractionModel void_fraction = VoidFractionModel::Divided;
+  // sigma [m] of the solid volume's kernel smoothing (SolidSmoothing, void_fraction.hpp); 0: none
+  double smoothing_length = 0.0;
   Interpolation interpolation = Interpolation::Cell;
   bool two_way = true;                // false: one-way (the gas does not feel the particles)
   int dem_steps_per_gas_step = 100;   // N
@@ -158,6 +160,7 @@ class CouplingLoop {
   GasSolver& gas_;
   std::unique_ptr<DragLaw> law_;
   FluidForce fluid_;
+  std::unique_ptr<SolidSmoothing> smoothing_;  // null: none (smoothing_length 0)
   VoidFraction vf_;             // alpha^n and the particles' cells of this interval
   ExchangeFields ex_;
   std::vector<Vec3> u_old_;     // u^n (copy: the gas overwrites its field)

@@ -46,6 +46,8 @@ class CellMesh {
   }
   // The processes among which the mesh is divided (default: one).
   virtual const Processes& processes() const { return one_process(); }
+  // The translations under which the mesh is periodic, one per periodic direction (default: none).
+  virtual std::vector<Vec3> periodic_translations() const { return {}; }
 };
 
 // Axis-aligned box [lo, hi] divided into n[0] x n[1] x n[2] equal cells, each direction periodic or
@@ -59,6 +61,7 @@ class CartesianMesh final : public CellMesh {
   Vec3 cell_centre(CellId c) const override;
   CellId find_cell(const Vec3& x) const override;
   Stencil interpolation_stencil(const Vec3& x, CellId cell) const override;
+  std::vector<Vec3> periodic_translations() const override;
   CellId index(int i, int j, int k) const { return i + n_[0] * (static_cast<CellId>(j) + n_[1] * static_cast<CellId>(k)); }
 
  private:
@@ -81,6 +84,7 @@ class CylinderSliceMesh final : public CellMesh {
   Vec3 cell_centre(CellId c) const override;
   CellId find_cell(const Vec3& x) const override;
   Stencil interpolation_stencil(const Vec3& x, CellId cell) const override;
+  std::vector<Vec3> periodic_translations() const override { return {Vec3(0.0, 0.0, z_max_ - z_min_)}; }
   CellId index(int ir, int jt, int kz) const { return ir + nr_ * (static_cast<CellId>(jt) + nt_ * static_cast<CellId>(kz)); }
   double radius() const { return radius_; }
 

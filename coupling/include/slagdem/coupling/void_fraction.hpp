@@ -10,7 +10,8 @@
 //   that holds the point. A point outside the mesh (beyond the cylinder wall, or outside a bounded
 //   box) gives its share to the cell of the particle's centre, so nothing is lost: the shares of
 //   every particle sum to its volume (the centre carries V_p - 28 V_p/29, exactly the rest).
-// Both models: solid volume s_c = sum of the shares in cell c, alpha_c = 1 - s_c / V_c, hence
+// Both models: solid volume s_c = sum of the shares in cell c (then smoothed, see SolidSmoothing,
+// when the coupling asks for it), alpha_c = 1 - s_c / V_c, hence
 // sum_c (1 - alpha_c) V_c = sum_p V_p up to round-off. A particle whose centre is outside the mesh is
 // an error (std::runtime_error naming it). alpha is not clipped: a cell that is over-full has
 // alpha <= 0 and is reported in min_alpha (the coupling loop refuses to go on with it).
@@ -53,9 +54,44 @@ struct VoidFraction {
   std::size_t reassigned_points = 0; // "divided" points outside the mesh given to the centre's cell
 };
 
+// Kernel smoothing of the solid volume: the void fraction without the mesh's imprint on lengths up
+// to sigma (cells coarser than the particles put a clump's edge on the cells' faces). Cell j's solid
+// volume S_j is spread over the cells i whose centres lie within 3 sigma of its centre or of one of
+// its periodic images (CellMesh::periodic_translations):
+//   S~_i = sum_j w_ij S_j,   w_ij = V_i G_ij / sum_k V_k G_kj,
+//   G_ij = sum over the images T of exp(-|x_i - x_j - T|^2 / (2 sigma^2)),
+// so each cell's solid goes to its neighbours in proportion to their volume times the Gaussian
+// weight: none is lost (sum_i w_ij = 1, the total solid volume is kept up to round-off), none becomes
+// negative, and away from the boundaries a uniform solid fraction on a uniform mesh stays uniform.
+// A point solid volume S in cell j becomes the solid fraction S~_i / V_i = S G_ij / sum_k V_k G_kj:
+// a Gaussian of the distance between the centres, as a Gaussian filter of width sigma gives it.
+// The weights are built once (every cell's neighbours within 3 sigma, found through buckets of the
+// cell centres) and kept: about (number of cells) x (cells within 3 sigma of one) entries of 12 bytes.
+// On several processes every process builds and applies the same weights to the whole mesh's solid
+// volume (the arrays of VoidFraction are those of the whole mesh), so no further communication.
+class SolidSmoothing {
+ public:
+  // sigma [m] > 0; std::invalid_argument otherwise.
+  SolidSmoothing(const CellMesh& mesh, double sigma);
+  // solid_volume (n_cells entries) -> its smoothed values.
+  void apply(std::vector<double>& solid_volume) const;
+  double sigma() const { return sigma_; }
+  std::size_t entries() const { return row_.size(); }
+
+ private:
+  double sigma_;
+  std::size_t n_ = 0;
+  std::vector<std::size_t> start_;  // column j's entries: [start_[j], start_[j + 1])
+  std::vector<CellId> row_;
+  std::vector<double> weight_;
+  mutable std::vector<double> scratch_;
+};
+
 // hints (may be null): per particle a cell at or near its centre (the last interval's), which makes
-// the lookups of a mesh like the fvMesh's several times faster.
+// the lookups of a mesh like the fvMesh's several times faster. smoothing (may be null): applied to
+// the solid volume of all particles before alpha is computed from it.
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
-                           VoidFraction& out, const CellId* hints = nullptr);
+                           VoidFraction& out, const CellId* hints = nullptr,
+                           const SolidSmoothing* smoothing = nullptr);
 
 }  // namespace slagdem::coupling
