@@ -42,7 +42,7 @@ void FluidForce::evaluate(const ParticleArrays& p, double dt, Vec3* force) {
     const std::size_t key = L.key(p, i);
     const CellId c = L.cell_of_key_[key];
     if (c == kNoCell) throw std::logic_error("FluidForce: a particle that was not located at the interval's start");
-    const Vec3 ug = interpolate(L.mesh_, s.interpolation, u, p.x[i], c);
+    const Vec3 ug = L.smoothing_ ? L.kernel_average(u, c) : interpolate(L.mesh_, s.interpolation, u, p.x[i], c);
     const Vec3 w = ug - p.v[i];
     in.diameter = 2.0 * p.radius[i];
     in.slip_speed = w.norm();
@@ -74,7 +74,7 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
     throw std::invalid_argument("coupling: need gas density > 0 and viscosity > 0");
   if (!(settings_.smoothing_length >= 0.0) || !std::isfinite(settings_.smoothing_length))
     throw std::invalid_argument("coupling: the void fraction's smoothing length must be >= 0 [m] (0: none)");
-  if (settings_.smoothing_length > 0.0) smoothing_ = std::make_unique<SolidSmoothing>(mesh_, settings_.smoothing_length);
+  if (settings_.smoothing_length > 0.0) smoothing_ = std::make_unique<KernelSmoothing>(mesh_, settings_.smoothing_length);
   by_id_ = mesh_.processes().parallel();
   if (by_id_) {
     const ParticleArrays p = dem_.particles();
@@ -127,6 +127,13 @@ void CouplingLoop::refresh_void_fraction() {
   times_.void_fraction += seconds_since(t0);
 }
 
+Vec3 CouplingLoop::kernel_average(const Vec3* u, CellId c) const {
+  const KernelSmoothing::Column col = smoothing_->column(c);
+  Vec3 s = Vec3::Zero();
+  for (std::size_t q = 0; q < col.size; ++q) s += col.weight[q] * u[static_cast<std::size_t>(col.cell[q])];
+  return s;
+}
+
 IntervalReport CouplingLoop::advance() {
   const Processes& procs = mesh_.processes();
   const std::size_t nc = mesh_.n_cells();
@@ -152,10 +159,19 @@ IntervalReport CouplingLoop::advance() {
   IntervalReport rep;
   for (std::size_t k = 0; k < n_keys_; ++k) {
     if (cell_of_key_[k] == kNoCell) continue;
+    rep.dem_impulse += impulse_[k];
+    if (smoothing_) {  // spread from the particle's cell by the kernel's weights
+      const KernelSmoothing::Column col = smoothing_->column(cell_of_key_[k]);
+      for (std::size_t q = 0; q < col.size; ++q) {
+        const auto c = static_cast<std::size_t>(col.cell[q]);
+        bsum[c] += col.weight[q] * b_[k];
+        isum[c] += col.weight[q] * impulse_[k];
+      }
+      continue;
+    }
     const auto c = static_cast<std::size_t>(cell_of_key_[k]);
     bsum[c] += b_[k];
     isum[c] += impulse_[k];
-    rep.dem_impulse += impulse_[k];
   }
   if (procs.parallel()) {
     procs.sum(bsum.data(), nc);
@@ -204,8 +220,18 @@ IntervalReport CouplingLoop::advance() {
   Vec3 kicks = Vec3::Zero();
   for (std::size_t i = 0; i < p1.n; ++i) {
     const std::size_t k = key(p1, i);
-    const auto c = static_cast<std::size_t>(cells[k]);
-    const Vec3 di = b_[k] * (un[c] - u_old_[c]);
+    Vec3 du = Vec3::Zero();
+    if (smoothing_) {  // the kernel average of the change, the transpose of the spreading
+      const KernelSmoothing::Column col = smoothing_->column(cells[k]);
+      for (std::size_t q = 0; q < col.size; ++q) {
+        const auto c = static_cast<std::size_t>(col.cell[q]);
+        du += col.weight[q] * (un[c] - u_old_[c]);
+      }
+    } else {
+      const auto c = static_cast<std::size_t>(cells[k]);
+      du = un[c] - u_old_[c];
+    }
+    const Vec3 di = b_[k] * du;
     dv_[i] = di / p1.mass[i];
     kicks += di;
   }

@@ -39,7 +39,7 @@ const std::vector<Vec3>& divided_unit_points() {
   return points;
 }
 
-SolidSmoothing::SolidSmoothing(const CellMesh& mesh, double sigma) : sigma_(sigma), n_(mesh.n_cells()) {
+KernelSmoothing::KernelSmoothing(const CellMesh& mesh, double sigma) : sigma_(sigma), n_(mesh.n_cells()) {
   if (!(sigma > 0.0) || !std::isfinite(sigma))
     throw std::invalid_argument("void fraction smoothing: the kernel width sigma must be a length > 0 [m]");
   const double cut = 3.0 * sigma, cut2 = cut * cut, inv2s2 = 1.0 / (2.0 * sigma * sigma);
@@ -133,7 +133,7 @@ SolidSmoothing::SolidSmoothing(const CellMesh& mesh, double sigma) : sigma_(sigm
   }
 }
 
-void SolidSmoothing::apply(std::vector<double>& solid_volume) const {
+void KernelSmoothing::apply(std::vector<double>& solid_volume) const {
   if (solid_volume.size() != n_)
     throw std::invalid_argument("void fraction smoothing: a solid volume of " + std::to_string(solid_volume.size()) +
                                 " cells for weights of " + std::to_string(n_));
@@ -147,7 +147,7 @@ void SolidSmoothing::apply(std::vector<double>& solid_volume) const {
 }
 
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
-                           VoidFraction& out, const CellId* hints, const SolidSmoothing* smoothing) {
+                           VoidFraction& out, const CellId* hints, const KernelSmoothing* smoothing) {
   const Processes& procs = mesh.processes();
   const std::size_t nc = mesh.n_cells();
   out.alpha.assign(nc, 1.0);

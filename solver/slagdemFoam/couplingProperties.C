@@ -305,7 +305,7 @@ couplingProperties::couplingProperties(const fvMesh& mesh)
     if (!(smoothingLength_ >= 0) || !std::isfinite(smoothingLength_))
     {
         FatalIOErrorInFunction(dict)
-            << "entry 'smoothingLength' (sigma of the void fraction's Gaussian smoothing, in m)"
+            << "entry 'smoothingLength' (sigma of the particle-cell Gaussian kernel, in m)"
             << " must be a length >= 0 (0: no smoothing), not " << smoothingLength_ << nl
             << exit(FatalIOError);
     }

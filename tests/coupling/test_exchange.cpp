@@ -6,7 +6,8 @@
 // periodic box with particles crossing cells and on the cylinder slice. The mock gas applies the
 // exchange term as written, so this checks the loop, not a gas solver: that slagdemFoam's equation
 // applies it is the independent test openfoam_coupled_MomentumConservation (tests/openfoam).
-// One-way coupling leaves the gas alone. K_sl and U_s have the values of their definition.
+// One-way coupling leaves the gas alone. K_sl and U_s have the values of their definition, also
+// through the kernel smoothing.
 #include <cmath>
 #include <ostream>
 #include <random>
@@ -136,6 +137,98 @@ TEST(TwoWayBalanceCylinder, SwirlingSliceWithParticlesAtTheWall) {
   for (const Vec3& x : dem.x) ASSERT_LT(std::hypot(x.x(), x.y()), R);
   std::printf("[ balance  ] cylinder slice, defaults  |dP + dG| / |dG| = %.1e  report %.1e  kick %.1e\n", w.balance,
               w.report, w.kick);
+}
+
+// With the kernel smoothing every transfer goes through the kernel of the particle's cell (spread
+// sums, averaged velocity, averaged kick): the balance stays exact on the cylinder slice, and the
+// exchange reaches cells that hold no particle.
+TEST(KernelExchange, BalancesOnTheSliceAndSpreadsTheExchange) {
+  const double R = 0.02, h = 1e-3;
+  const CylinderSliceMesh mesh(R, 0.0, h, 10, 32, 2);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0), sym(-1.0, 1.0);
+  KickDriftDem dem;
+  for (int i = 0; i < 400; ++i) {
+    const double rho = (i % 4 == 0) ? R - 0.7 * kRadius : 0.5 * R * std::sqrt(u01(rng));
+    const double th = 2.0 * kPiT * u01(rng);
+    const Vec3 er(std::cos(th), std::sin(th), 0.0), et(-std::sin(th), std::cos(th), 0.0);
+    dem.add(rho * er + Vec3(0, 0, h * u01(rng)), 0.05 * sym(rng) * et + Vec3(0, 0, 0.05 * sym(rng)), kRadius,
+            particle_mass());
+  }
+  std::vector<Vec3> u(mesh.n_cells());
+  for (std::size_t c = 0; c < u.size(); ++c) {
+    const Vec3 xc = mesh.cell_centre(static_cast<CellId>(c));
+    u[c] = 10.0 / R * Vec3(-xc.y(), xc.x(), 0.0) + Vec3(0, 0, 0.3);
+  }
+  for (const double sigma : {0.0, 3e-3}) {
+    KickDriftDem d = dem;
+    CellwiseGas gas(u, kRho);
+    CouplingSettings s;
+    s.dem_dt = 1e-6;
+    s.dem_steps_per_gas_step = 50;
+    s.smoothing_length = sigma;
+    const Worst w = run_and_check(mesh, d, gas, s, 5);
+    EXPECT_LT(w.balance, 1e-8) << sigma;
+    EXPECT_LT(w.report, 1e-8) << sigma;
+    EXPECT_GT(w.kick, 1e-6) << sigma;
+    CouplingLoop loop(mesh, s, d, gas);
+    loop.advance();
+    std::size_t with_k = 0, with_particles = 0;
+    std::vector<int> held(mesh.n_cells(), 0);
+    for (const Vec3& x : d.x) held[static_cast<std::size_t>(mesh.find_cell(x))] = 1;
+    for (std::size_t c = 0; c < mesh.n_cells(); ++c) {
+      with_k += loop.exchange().K[c] > 0.0;
+      with_particles += held[c];
+    }
+    if (sigma == 0.0) EXPECT_EQ(with_k, with_particles);
+    else EXPECT_GT(with_k, with_particles + 50) << with_k << " " << with_particles;
+  }
+}
+
+// A particle too heavy to change its velocity v, in the middle of a periodic box of 1 mm cells with a
+// gas velocity that varies from cell to cell: it feels beta (u~ - v), u~ = sum_i w_ic u_i the kernel
+// average around its cell c, and each cell i gets K_i V_i dt_g = w_ic beta dt_g and
+// U_s,i = u_i - (u~ - v), so that sum_i K_i V_i (U_s,i - u_i) dt_g = -beta (u~ - v) dt_g.
+TEST(KernelExchange, AHeavyParticlesExchangeIsItsKernel) {
+  const CartesianMesh mesh(Vec3::Zero(), Vec3(5e-3, 5e-3, 1e-3), {5, 5, 1}, {true, true, true});
+  const KernelSmoothing kernel(mesh, 7e-4);
+  const Vec3 v(0.4, -0.2, 0.1);
+  KickDriftDem dem;
+  dem.add(Vec3(2.5e-3, 2.5e-3, 5e-4), v, kRadius, 1e12);
+  std::vector<Vec3> u(mesh.n_cells());
+  for (std::size_t c = 0; c < u.size(); ++c) u[c] = Vec3(2.0 + 0.3 * static_cast<double>(c % 5), 0.1 * static_cast<double>(c / 5), -0.5);
+  CellwiseGas gas(u, kRho);
+  CouplingSettings s;
+  s.drag_law = "SchillerNaumann";
+  s.void_fraction = VoidFractionModel::Centre;
+  s.dem_dt = 1e-6;
+  s.dem_steps_per_gas_step = 10;
+  s.smoothing_length = 7e-4;
+  CouplingLoop loop(mesh, s, dem, gas);
+  const CellId c = mesh.index(2, 2, 0);
+  const KernelSmoothing::Column col = kernel.column(c);
+  ASSERT_GT(col.size, 5u);
+  Vec3 ut = Vec3::Zero();
+  double w_cc = 0.0;
+  for (std::size_t q = 0; q < col.size; ++q) {
+    ut += col.weight[q] * u[static_cast<std::size_t>(col.cell[q])];
+    if (col.cell[q] == c) w_cc = col.weight[q];
+  }
+  const double vc = 1e-9, alpha = 1.0 - w_cc * 4.0 / 3.0 * kPiT * std::pow(kRadius, 3) / vc;
+  loop.advance();
+  const double beta = effective_beta(s.model, ref_beta("SchillerNaumann", 2 * kRadius, (ut - v).norm(), alpha), alpha);
+  const ExchangeFields& ex = loop.exchange();
+  EXPECT_NEAR(ex.alpha[static_cast<std::size_t>(c)], alpha, 1e-15);
+  std::vector<double> weight(mesh.n_cells(), 0.0);
+  for (std::size_t q = 0; q < col.size; ++q) weight[static_cast<std::size_t>(col.cell[q])] = col.weight[q];
+  for (std::size_t i = 0; i < mesh.n_cells(); ++i) {
+    if (weight[i] == 0.0) {
+      EXPECT_EQ(ex.K[i], 0.0) << i;
+      continue;
+    }
+    EXPECT_NEAR(ex.K[i] * vc / (weight[i] * beta), 1.0, 1e-10) << i;
+    EXPECT_LT((ex.Us[i] - (u[i] - (ut - v))).norm(), 1e-9) << i;
+  }
 }
 
 // The drag evaluated once per M = 25 DEM steps (held for the 25 steps): momentum still balances

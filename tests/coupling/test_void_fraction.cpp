@@ -155,7 +155,7 @@ TEST(VoidFraction, ParticleOutsideTheMeshIsAnError) {
   }
 }
 
-// The smoothed solid volume of a direct evaluation of SolidSmoothing's formula (every pair of cells,
+// The smoothed solid volume of a direct evaluation of KernelSmoothing's formula (every pair of cells,
 // every image within reach; no buckets).
 std::vector<double> smoothed_directly(const CellMesh& mesh, double sigma, const std::vector<double>& s) {
   const std::size_t n = mesh.n_cells();
@@ -199,7 +199,7 @@ TEST(VoidFractionSmoothing, IsTheKernelFormulaOnTheCylinderSlice) {
   std::vector<double> s(mesh.n_cells());
   for (std::size_t c = 0; c < s.size(); ++c) s[c] = u01(rng) < 0.3 ? u01(rng) * mesh.cell_volume(static_cast<CellId>(c)) : 0.0;
   for (const double sigma : {3.7e-4, 1.3e-3, 4.1e-3}) {  // (no centre at exactly 3 sigma from another)
-    const SolidSmoothing sm(mesh, sigma);
+    const KernelSmoothing sm(mesh, sigma);
     std::vector<double> got = s;
     sm.apply(got);
     const std::vector<double> want = smoothed_directly(mesh, sigma, s);
@@ -222,7 +222,7 @@ TEST(VoidFractionSmoothing, PointSolidBecomesTheFiltersGaussian) {
   const double h = 2.5e-4, sigma = 5.3e-4;  // 16 cells of h ~ sigma / 2 per side (no centre at exactly 3 sigma)
   const int n = 16;
   const CartesianMesh mesh(Vec3(0, 0, 0), Vec3(n * h, n * h, n * h), {n, n, n}, {true, true, true});
-  const SolidSmoothing sm(mesh, sigma);
+  const KernelSmoothing sm(mesh, sigma);
   const double vc = h * h * h, S = 1e-12;
   std::vector<double> s(mesh.n_cells(), 0.0);
   const CellId j = mesh.index(0, 5, 7);  // on the x = 0 face: its kernel reaches across it
@@ -246,7 +246,7 @@ TEST(VoidFractionSmoothing, PointSolidBecomesTheFiltersGaussian) {
 TEST(VoidFractionSmoothing, RefusesAWidthThatIsNotALength) {
   const CartesianMesh mesh(Vec3(0, 0, 0), Vec3(1e-3, 1e-3, 1e-3), {2, 2, 2}, {false, false, true});
   for (const double bad : {0.0, -1e-3, std::nan(""), std::numeric_limits<double>::infinity()})
-    EXPECT_THROW(SolidSmoothing(mesh, bad), std::invalid_argument) << bad;
+    EXPECT_THROW(KernelSmoothing(mesh, bad), std::invalid_argument) << bad;
 }
 
 // compute_void_fraction with a smoothing: alpha is that of the smoothed solid volume, which keeps
@@ -260,7 +260,7 @@ TEST(VoidFractionSmoothing, AlphaOfTheSmoothedSolid) {
     const double rho = 0.004 * std::sqrt(u01(rng)), th = 6.283185307179586 * u01(rng);
     cl.add(Vec3(rho * std::cos(th), rho * std::sin(th), 1e-3 * u01(rng)), 5e-5);
   }
-  const SolidSmoothing sm(mesh, 1.3e-3);
+  const KernelSmoothing sm(mesh, 1.3e-3);
   VoidFraction raw, smooth;
   compute_void_fraction(mesh, VoidFractionModel::Divided, cl.view(), raw);
   compute_void_fraction(mesh, VoidFractionModel::Divided, cl.view(), smooth, nullptr, &sm);

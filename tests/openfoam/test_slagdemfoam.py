@@ -266,7 +266,7 @@ class BadInput(unittest.TestCase):
 
     def test_negative_smoothing_length(self):
         out = self.run_with("smoothing", lambda t: re.sub(r"smoothingLength\s+[^;]*;", "smoothingLength  -1e-3;", t, count=1))
-        self.assertIn("entry 'smoothingLength' (sigma of the void fraction's Gaussian smoothing, in m) must be a "
+        self.assertIn("entry 'smoothingLength' (sigma of the particle-cell Gaussian kernel, in m) must be a "
                       "length >= 0 (0: no smoothing), not -0.001", out)
 
     def test_unknown_coupling_mode(self):

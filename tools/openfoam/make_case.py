@@ -55,9 +55,9 @@ def field(path, obj, cls, dims, internal, wall):
 
 
 def smoothing_length(a):
-    """sigma of the solid volume's Gaussian smoothing: --smoothing-length, else half the cell size
-    (the cell-scale imprint of the mesh then damped by exp(-2 pi^2 sigma^2 / h^2) = 0.7 %)."""
-    return a.smoothing_length if a.smoothing_length is not None else 0.5 * a.cell_size
+    """sigma of the particle-cell Gaussian kernel: --smoothing-length, else the core's cell size h
+    (the cell-scale imprint of the mesh then damped by exp(-2 pi^2 sigma^2 / h^2) ~ 3e-9)."""
+    return a.smoothing_length if a.smoothing_length is not None else a.cell_size
 
 
 def coupling_properties(a):
@@ -81,7 +81,7 @@ def coupling_properties(a):
         f"dragInterval     {a.drag_interval};        // DEM steps per drag evaluation (divides couplingInterval)\n"
         f"momentumForm     {a.momentum_form};          // A: -alpha grad(p), B: -grad(p) (Zhou et al. 2010)\n"
         f"alphaMin         {a.alpha_min:.12g};\n"
-        f"smoothingLength  {smoothing_length(a):.12g};  // sigma [m] of the void fraction's Gaussian smoothing (0: none)\n\n"
+        f"smoothingLength  {smoothing_length(a):.12g};  // sigma [m] of the particle-cell kernel (0: none)\n\n"
         "swirl\n{\n" + "\n".join(swirl) + "\n}\n")
 
 
@@ -270,7 +270,7 @@ def parser():
     ap.add_argument("--momentum-form", default="B")
     ap.add_argument("--alpha-min", type=float, default=0.3)
     ap.add_argument("--smoothing-length", type=float, default=None,
-                    help="sigma [m] of the void fraction's Gaussian smoothing (default: half --cell-size; 0: none)")
+                    help="sigma [m] of the particle-cell Gaussian kernel (default: --cell-size; 0: none)")
     ap.add_argument("--alpha", type=float, default=None, help="uniform gas volume fraction")
     ap.add_argument("--ksl", type=float, default=None, help="uniform K_sl [kg/(m^3 s)]")
     return ap

@@ -23,6 +23,14 @@
 // exchange (the gas balances them through its pressure term).
 // One-way: the gas advances with alpha = 1, K = 0 (no particle feedback) and there is no kick.
 //
+// Kernel smoothing (smoothing_length sigma > 0; KernelSmoothing's weights w_ij, each column summing to
+// 1): every transfer between a particle and the cells goes through the kernel of its cell c_p instead
+// of c_p alone, in both directions: its solid volume, B_p and I_p are spread over the cells i by
+// w_{i c_p} (B_i = sum_p w_{i c_p} B_p, ...), and it sees the gas velocity sum_i w_{i c_p} u_i (in place of
+// the `interpolation`) and gets the kick B_p sum_i w_{i c_p} (u^{n+1}_i - u^n_i). The transpose pair keeps
+// the bookkeeping exact: the particles get sum_p I_p + sum_i B_i (u^{n+1}_i - u^n_i) = -G. A clump's edge
+// then acts on the gas over about 3 sigma instead of on the cells' faces.
+//
 // Several processes (CellMesh::processes()): each runs the loop with its own particles (the DEM's
 // decomposition) and its view of the mesh, whose cell arrays are those of the whole mesh: the gas's
 // velocity() and the exchange fields are global arrays, identical on every process. The per-cell
@@ -52,7 +60,8 @@ struct CouplingSettings {
   std::string drag_law = "DiFelice";  // one of drag_law_names()
   InteractionModel model = InteractionModel::B;
   VoidFractionModel void_fraction = VoidFractionModel::Divided;
-  // sigma [m] of the solid volume's kernel smoothing (SolidSmoothing, void_fraction.hpp); 0: none
+  // sigma [m] of the kernel smoothing (KernelSmoothing, void_fraction.hpp) of every transfer between
+  // the particles and the cells (file comment); 0: none
   double smoothing_length = 0.0;
   Interpolation interpolation = Interpolation::Cell;
   bool two_way = true;                // false: one-way (the gas does not feel the particles)
@@ -160,7 +169,8 @@ class CouplingLoop {
   GasSolver& gas_;
   std::unique_ptr<DragLaw> law_;
   FluidForce fluid_;
-  std::unique_ptr<SolidSmoothing> smoothing_;  // null: none (smoothing_length 0)
+  std::unique_ptr<KernelSmoothing> smoothing_;  // null: none (smoothing_length 0)
+  Vec3 kernel_average(const Vec3* u, CellId c) const;  // sum_i w_ic u_i
   VoidFraction vf_;             // alpha^n and the particles' cells of this interval
   ExchangeFields ex_;
   std::vector<Vec3> u_old_;     // u^n (copy: the gas overwrites its field)

@@ -10,7 +10,7 @@
 //   that holds the point. A point outside the mesh (beyond the cylinder wall, or outside a bounded
 //   box) gives its share to the cell of the particle's centre, so nothing is lost: the shares of
 //   every particle sum to its volume (the centre carries V_p - 28 V_p/29, exactly the rest).
-// Both models: solid volume s_c = sum of the shares in cell c (then smoothed, see SolidSmoothing,
+// Both models: solid volume s_c = sum of the shares in cell c (then smoothed, see KernelSmoothing,
 // when the coupling asks for it), alpha_c = 1 - s_c / V_c, hence
 // sum_c (1 - alpha_c) V_c = sum_p V_p up to round-off. A particle whose centre is outside the mesh is
 // an error (std::runtime_error naming it). alpha is not clipped: a cell that is over-full has
@@ -69,12 +69,24 @@ struct VoidFraction {
 // cell centres) and kept: about (number of cells) x (cells within 3 sigma of one) entries of 12 bytes.
 // On several processes every process builds and applies the same weights to the whole mesh's solid
 // volume (the arrays of VoidFraction are those of the whole mesh), so no further communication.
-class SolidSmoothing {
+class KernelSmoothing {
  public:
   // sigma [m] > 0; std::invalid_argument otherwise.
-  SolidSmoothing(const CellMesh& mesh, double sigma);
+  KernelSmoothing(const CellMesh& mesh, double sigma);
   // solid_volume (n_cells entries) -> its smoothed values.
   void apply(std::vector<double>& solid_volume) const;
+  // Column j of w: the cells i that cell j's solid is spread to, with their weights w_ij (summing to
+  // 1). The coupling loop spreads a particle's drag sums from its cell j by the same weights and gives
+  // the particle the gas velocity sum_i w_ij u_i (the transpose), so that the exchange stays exact.
+  struct Column {
+    const CellId* cell;
+    const double* weight;
+    std::size_t size;
+  };
+  Column column(CellId j) const {
+    const std::size_t b = start_[static_cast<std::size_t>(j)], e = start_[static_cast<std::size_t>(j) + 1];
+    return {row_.data() + b, weight_.data() + b, e - b};
+  }
   double sigma() const { return sigma_; }
   std::size_t entries() const { return row_.size(); }
 
@@ -92,6 +104,6 @@ class SolidSmoothing {
 // the solid volume of all particles before alpha is computed from it.
 void compute_void_fraction(const CellMesh& mesh, VoidFractionModel model, const ParticleArrays& p,
                            VoidFraction& out, const CellId* hints = nullptr,
-                           const SolidSmoothing* smoothing = nullptr);
+                           const KernelSmoothing* smoothing = nullptr);
 
 }  // namespace slagdem::coupling
