@@ -65,6 +65,32 @@ Worst run_and_check(const CellMesh& mesh, KickDriftDem& dem, CellwiseGas& gas, c
   return worst;
 }
 
+// 400 particles in the cylinder slice rho < R, 0 <= z < h: a quarter pressed into the wall, the rest
+// within rho < inner; azimuthal and axial motion only, so that none leaves in the few intervals run.
+KickDriftDem slice_particles(double R, double h, double inner) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0), sym(-1.0, 1.0);
+  KickDriftDem dem;
+  for (int i = 0; i < 400; ++i) {
+    const double rho = (i % 4 == 0) ? R - 0.7 * kRadius : inner * std::sqrt(u01(rng));
+    const double th = 2.0 * kPiT * u01(rng);
+    const Vec3 er(std::cos(th), std::sin(th), 0.0), et(-std::sin(th), std::cos(th), 0.0);
+    dem.add(rho * er + Vec3(0, 0, h * u01(rng)), 0.05 * sym(rng) * et + Vec3(0, 0, 0.05 * sym(rng)), kRadius,
+            particle_mass());
+  }
+  return dem;
+}
+
+// A swirl u_theta = 10 m/s * r / R plus an axial part, on the cells.
+std::vector<Vec3> slice_swirl(const CellMesh& mesh, double R) {
+  std::vector<Vec3> u(mesh.n_cells());
+  for (std::size_t c = 0; c < u.size(); ++c) {
+    const Vec3 xc = mesh.cell_centre(static_cast<CellId>(c));
+    u[c] = 10.0 / R * Vec3(-xc.y(), xc.x(), 0.0) + Vec3(0, 0, 0.3);
+  }
+  return u;
+}
+
 using Combo = std::tuple<std::string, InteractionModel, VoidFractionModel, Interpolation>;
 class TwoWayBalance : public ::testing::TestWithParam<Combo> {};
 
@@ -111,23 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(TwoWayBalanceCylinder, SwirlingSliceWithParticlesAtTheWall) {
   const double R = 0.02, h = 1e-3;
   const CylinderSliceMesh mesh(R, 0.0, h, 10, 32, 2);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u01(0.0, 1.0), sym(-1.0, 1.0);
-  KickDriftDem dem;
-  for (int i = 0; i < 400; ++i) {
-    const double rho = (i % 4 == 0) ? R - 0.7 * kRadius : (R - 2 * kRadius) * std::sqrt(u01(rng));
-    const double th = 2.0 * kPiT * u01(rng);
-    const Vec3 er(std::cos(th), std::sin(th), 0.0), et(-std::sin(th), std::cos(th), 0.0);
-    // azimuthal and axial motion only, so that none leaves the cylinder in the few intervals run
-    dem.add(rho * er + Vec3(0, 0, h * u01(rng)), 0.05 * sym(rng) * et + Vec3(0, 0, 0.05 * sym(rng)), kRadius,
-            particle_mass());
-  }
-  std::vector<Vec3> u(mesh.n_cells());
-  for (std::size_t c = 0; c < u.size(); ++c) {  // a swirl u_theta = 10 m/s * r / R plus an axial part
-    const Vec3 xc = mesh.cell_centre(static_cast<CellId>(c));
-    u[c] = 10.0 / R * Vec3(-xc.y(), xc.x(), 0.0) + Vec3(0, 0, 0.3);
-  }
-  CellwiseGas gas(u, kRho);
+  KickDriftDem dem = slice_particles(R, h, R - 2 * kRadius);
+  CellwiseGas gas(slice_swirl(mesh, R), kRho);
   CouplingSettings s;  // the defaults: DiFelice, model B, divided, cell value
   s.dem_dt = 1e-6;
   s.dem_steps_per_gas_step = 50;
@@ -145,21 +156,8 @@ TEST(TwoWayBalanceCylinder, SwirlingSliceWithParticlesAtTheWall) {
 TEST(KernelExchange, BalancesOnTheSliceAndSpreadsTheExchange) {
   const double R = 0.02, h = 1e-3;
   const CylinderSliceMesh mesh(R, 0.0, h, 10, 32, 2);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u01(0.0, 1.0), sym(-1.0, 1.0);
-  KickDriftDem dem;
-  for (int i = 0; i < 400; ++i) {
-    const double rho = (i % 4 == 0) ? R - 0.7 * kRadius : 0.5 * R * std::sqrt(u01(rng));
-    const double th = 2.0 * kPiT * u01(rng);
-    const Vec3 er(std::cos(th), std::sin(th), 0.0), et(-std::sin(th), std::cos(th), 0.0);
-    dem.add(rho * er + Vec3(0, 0, h * u01(rng)), 0.05 * sym(rng) * et + Vec3(0, 0, 0.05 * sym(rng)), kRadius,
-            particle_mass());
-  }
-  std::vector<Vec3> u(mesh.n_cells());
-  for (std::size_t c = 0; c < u.size(); ++c) {
-    const Vec3 xc = mesh.cell_centre(static_cast<CellId>(c));
-    u[c] = 10.0 / R * Vec3(-xc.y(), xc.x(), 0.0) + Vec3(0, 0, 0.3);
-  }
+  const KickDriftDem dem = slice_particles(R, h, 0.5 * R);
+  const std::vector<Vec3> u = slice_swirl(mesh, R);
   for (const double sigma : {0.0, 3e-3}) {
     KickDriftDem d = dem;
     CellwiseGas gas(u, kRho);

@@ -40,6 +40,15 @@ VARIANTS = [("case", "two-way, the case's smoothingLength"),
             ("one-way", "one-way (the gas does not feel the particles)"),
             ("laminar", "two-way, laminar gas (no kOmegaSST)"),
             ("central", "two-way, div(alphaPhi,U) Gauss linear")]
+# each variant's change of the case: (file, entry, value)
+EDITS = {
+    "half": [("constant/couplingProperties", "smoothingLength", "0.0005")],
+    "wider": [("constant/couplingProperties", "smoothingLength", "0.0015")],
+    "unsmoothed": [("constant/couplingProperties", "smoothingLength", "0")],
+    "one-way": [("constant/couplingProperties", "coupling", "oneWay")],
+    "laminar": [("constant/turbulenceProperties", "simulationType", "laminar")],
+    "central": [("system/fvSchemes", "div(alphaPhi,U)", "Gauss linear")],
+}
 RINGS = [5e-3, 7e-3, 10e-3, 15e-3]
 
 
@@ -69,18 +78,8 @@ def run(out, regime, end, end_one_way):
         shutil.rmtree(d, ignore_errors=True)
         shutil.copytree(os.path.join(ROOT, "cases", "coupled", regime, "slice"), d)
         set_entry(os.path.join(d, "system", "controlDict"), "endTime", f"{end_one_way if name == 'one-way' else end:.12g}")
-        if name == "unsmoothed":
-            set_entry(os.path.join(d, "constant", "couplingProperties"), "smoothingLength", "0")
-        if name == "half":
-            set_entry(os.path.join(d, "constant", "couplingProperties"), "smoothingLength", "0.0005")
-        if name == "wider":
-            set_entry(os.path.join(d, "constant", "couplingProperties"), "smoothingLength", "0.0015")
-        if name == "one-way":
-            set_entry(os.path.join(d, "constant", "couplingProperties"), "coupling", "oneWay")
-        if name == "laminar":
-            set_entry(os.path.join(d, "constant", "turbulenceProperties"), "simulationType", "laminar")
-        if name == "central":
-            set_entry(os.path.join(d, "system", "fvSchemes"), "div(alphaPhi,U)", "Gauss linear")
+        for path, key, value in EDITS.get(name, []):
+            set_entry(os.path.join(d, path), key, value)
         print(f"core_shape: running {d}", flush=True)
         with open(os.path.join(d, "log.Allrun"), "w") as log:
             if subprocess.run(["./Allrun"], cwd=d, env=env, stdout=log, stderr=subprocess.STDOUT).returncode != 0:
