@@ -1197,15 +1197,17 @@ def statements(ss, fd, layer_state, rows):
         v = "not measured yet (needs `slagdem analyze` of the fully_developed run of SP–NSW)"
     else:
         reached, t0, tend = q
-        if reached == 1 and finite(t0) and finite(tend) and tend - t0 < CONFIRM_PLATEAU:
+        # (a run continued past 2000 may find its plateau later: settled at 2000 only if it began by then)
+        began = reached == 1 and finite(t0) and t0 <= SETTLE_END * (1 + 1e-9)
+        if not (finite(tend) and tend >= SETTLE_END * (1 - 1e-3)):
+            v = f"not measured yet (needs SP–NSW to t/t* = {SETTLE_END:g}; the run ends at {g(tend)})"
+        elif began and tend - t0 < CONFIRM_PLATEAU * (1 - 1e-6):
             v = (f"undecided (one seed): a plateau from t/t* = {g(t0)}, held {g(tend - t0, 3)} t* of the "
                  f"{CONFIRM_PLATEAU:g} t* that confirm one")
-        elif reached == 1:
+        elif began:
             v = "disagrees (one seed)"
-        elif finite(tend) and tend >= SETTLE_END * (1 - 1e-3):
-            v = "agrees (one seed)"
         else:
-            v = f"not measured yet (needs SP–NSW to t/t* = 2000; the run ends at {g(tend)})"
+            v = "agrees (one seed)" + (f": its plateau begins at t/t* = {g(t0)}" if reached == 1 and finite(t0) else "")
     others = "; ".join(f"{r}: {fd_text(r).split(': ', 1)[-1]}" for r in REGIMES if r != "SP–NSW")
     rows.add("4a-v-ii", "SP–NSW is not settled at t/t* = 2000",
              fd_text("SP–NSW") + ("" if fd_absent else f"; others: {others}"), v,
@@ -1800,8 +1802,9 @@ yet (needs ≥ 2 finished seeds ...)" while fewer than two seeds of a group are 
   run (seed_spread seeds to t/t* = 150; for seed 1 the fully_developed run when finished) has a plateau
   starting at t/t* ≤ {NOT_EQ_AT:g}, disagree if every run has one, "mixed" otherwise. 4a-v-i agrees if the
   SP–NSW fully_developed run's plateau starts later than those of the other three (no plateau: later than any).
-  4a-v-ii agrees if the SP–NSW fully_developed run reaches t/t* = {SETTLE_END:g} with no plateau, disagrees if it
-  has one that has held {CONFIRM_PLATEAU:g} t* by its end, and is undecided for a plateau held less long. A
+  4a-v-ii agrees if the SP–NSW fully_developed run reaches t/t* = {SETTLE_END:g} and has no plateau that begins
+  by then (none, or one found later in a run continued past {SETTLE_END:g}), disagrees if one that began by
+  {SETTLE_END:g} has held {CONFIRM_PLATEAU:g} t* by the run's end, and is undecided for such a plateau held less long. A
   fully_developed point counts as finished once its plateau began {100:g} t* before its end or it reached
   t/t* = 2000 (the sweep's until_plateau rule).
 - **Fully developed levels and shapes (4b, 4c):** one seed, so only the sign or threshold is tested
