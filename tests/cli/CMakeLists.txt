@@ -53,6 +53,12 @@ if(SLAGDEM_WITH_MPI)
   endforeach()
 endif()
 
+# the reproduction's committed rows of points finished on another machine (run.sh)
+add_test(NAME cli_CommittedRows COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_committed_rows
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(cli_CommittedRows PROPERTIES
+  ENVIRONMENT "SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1" LABELS cli TIMEOUT 120)
+
 # `slagdem sweep`: naming, sweep.csv, resuming, refusal of changed points, bad sweep files
 add_test(NAME cli_Sweep COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_sweep
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
