@@ -278,6 +278,12 @@ zip: [[case, e_w]]
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("starts as", r.stdout)
         self.assertEqual(rows(os.path.join(self.tmp, "fourth", "sweep.csv")), rows(os.path.join(third, "sweep.csv")))
+        # a point that is another sweep's run adopted by --reuse is not recorded twice
+        r = subprocess.run(["bash", state_sh, "save", os.path.join(self.tmp, "fourth"), os.path.join(self.tmp, "state4"),
+                            "--record"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("s=1_a=2.29: a copy of the run seed=1_a=2.29 of another sweep, not recorded", r.stdout)
+        self.assertEqual(os.listdir(os.path.join(self.tmp, "state4")), [])
         # a finished point's record is rewritten only when the point changed
         before = digest(state)
         r = subprocess.run(["bash", state_sh, "save", first, state, "--record"], capture_output=True, text=True)

@@ -32,6 +32,9 @@ res=results/reproduction/$study
 mkdir -p "$out/points"
 [ -d "$state" ] && "$here/state.sh" restore "$state" "$out"
 reuse=()
+# the shipped reading's points are copies of seed_spread's runs: its records first, where they are not here
+[ "$study" != seed_spread ] && [ -d results/reproduction/state/seed_spread ] &&
+  "$here/state.sh" restore results/reproduction/state/seed_spread runs/reproduction/seed_spread > /dev/null
 [ "$study" != seed_spread ] && [ -d runs/reproduction/seed_spread/points ] && reuse=(--reuse runs/reproduction/seed_spread)
 # points finished on another machine before their records were kept: their committed rows stand for
 # them (report.py), and they are run again after the others

@@ -15,7 +15,9 @@
 # about 0.2 MB: case.resolved.yaml, summary.json, energy.csv (gzip) and its analyses (analysis/ and, where
 # there is one, analysis_t100/: analysis.json and metrics.csv), no checkpoint and no final state; the
 # sweep keeps it as finished with that analysis, which stays current while the run and the analysis
-# options are as they were (a reading study's points, 150 of them, whose runs end at t/t* = 150).
+# options are as they were (a reading study's points, 150 of them, whose runs end at t/t* = 150). A
+# point that is a run of another sweep adopted by --reuse (its case.resolved.yaml names that run) is
+# not recorded: it is copied in again from that sweep (run.sh restores seed_spread's records first).
 set -euo pipefail
 usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR [--lean|--record] | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
 [ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && { [ "$4" = --lean ] || [ "$4" = --record ]; }; } || usage
@@ -33,6 +35,14 @@ try:
     print(next(q["status"] for q in json.load(open(sys.argv[1]))["points"] if q["name"] == sys.argv[2]))
 except Exception:
     print("")' "$from/sweep.json" "$name")
+      # a run of another sweep adopted as this point (--reuse: its case names that run): not recorded
+      # twice, the sweep copies it in again from that sweep's own record
+      run_name=$(sed -n 's/^name: *"\{0,1\}\([^"]*\)"\{0,1\} *$/\1/p' "$p/case.resolved.yaml" | head -1)
+      if [ "$lean" = --record ] && [ -n "$run_name" ] && [ "$run_name" != "$name" ]; then
+        rm -rf "${to:?}/$name"
+        echo "state: $name: a copy of the run $run_name of another sweep, not recorded"
+        continue
+      fi
       if [ "$lean" = --record ] && [ "$status" = finished ] && [ -f "$p/summary.json" ] &&
          [ -f "$p/analysis/analysis.json" ] && [ -f "$p/analysis/metrics.csv" ]; then
         # a finished point's record: what the sweep keeps it by and the report reads
