@@ -67,7 +67,7 @@ except Exception:
       tmp="$to/.$name.tmp"; rm -rf "$tmp"; mkdir -p "$tmp/checkpoints"
       cp "$p/case.resolved.yaml" "$tmp/"
       cp "$ck" "$tmp/checkpoints/"
-      gzip -9 -c "$p/energy.csv" > "$tmp/energy.csv.gz"
+      gzip -9 -n -c "$p/energy.csv" > "$tmp/energy.csv.gz"
       # a point the sweep counts finished keeps what `analyze` reads; an unfinished one only what continues it
       # (or a point whose summary is of its newest checkpoint: it ended there, e.g. after a stopped sweep)
       at_end=$(/usr/bin/python3 -c 'import json,re,sys
@@ -77,7 +77,7 @@ except Exception:
     print(False)' "$p/summary.json" "$ck")
       if [ -f "$p/summary.json" ] && { [ "$status" = finished ] || [ "$at_end" = True ]; }; then
         cp "$p/summary.json" "$tmp/"
-        for f in final_state.csv wall_impacts.csv; do [ -f "$p/$f" ] && gzip -9 -c "$p/$f" > "$tmp/$f.gz"; done
+        for f in final_state.csv wall_impacts.csv; do [ -f "$p/$f" ] && gzip -9 -n -c "$p/$f" > "$tmp/$f.gz"; done
         [ "$lean" = --lean ] && [ "$status" = finished ] && rm -f "$tmp"/checkpoints/*.ckpt
       fi
       rm -rf "${to:?}/$name"; mv "$tmp" "$to/$name"
