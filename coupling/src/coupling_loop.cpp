@@ -73,7 +73,7 @@ CouplingLoop::CouplingLoop(const CellMesh& mesh, const CouplingSettings& setting
   if (!(settings_.gas.density > 0.0) || !(settings_.gas.viscosity > 0.0))
     throw std::invalid_argument("coupling: need gas density > 0 and viscosity > 0");
   if (!(settings_.smoothing_length >= 0.0) || !std::isfinite(settings_.smoothing_length))
-    throw std::invalid_argument("coupling: the void fraction's smoothing length must be >= 0 [m] (0: none)");
+    throw std::invalid_argument("coupling: the kernel's smoothing length must be >= 0 [m] (0: none)");
   if (settings_.smoothing_length > 0.0) smoothing_ = std::make_unique<KernelSmoothing>(mesh_, settings_.smoothing_length);
   by_id_ = mesh_.processes().parallel();
   if (by_id_) {
@@ -215,23 +215,16 @@ IntervalReport CouplingLoop::advance() {
       rep.gas_exchange += mesh_.cell_volume(static_cast<CellId>(c)) * ex_.K[c] * (ex_.Us[c] - un[c]) * dtg;
   }
   // 4. the kick: the particles' drag with the u^{n+1} the gas solved for
+  std::vector<Vec3> du_cell(nc);  // u^{n+1} - u^n on the cells
+  for (std::size_t c = 0; c < nc; ++c) du_cell[c] = un[c] - u_old_[c];
   const ParticleArrays p1 = dem_.particles();
   dv_.assign(p1.n, Vec3::Zero());
   Vec3 kicks = Vec3::Zero();
   for (std::size_t i = 0; i < p1.n; ++i) {
     const std::size_t k = key(p1, i);
-    Vec3 du = Vec3::Zero();
-    if (smoothing_) {  // the kernel average of the change, the transpose of the spreading
-      const KernelSmoothing::Column col = smoothing_->column(cells[k]);
-      for (std::size_t q = 0; q < col.size; ++q) {
-        const auto c = static_cast<std::size_t>(col.cell[q]);
-        du += col.weight[q] * (un[c] - u_old_[c]);
-      }
-    } else {
-      const auto c = static_cast<std::size_t>(cells[k]);
-      du = un[c] - u_old_[c];
-    }
-    const Vec3 di = b_[k] * du;
+    // with the kernel: the kernel average of the change, the transpose of the spreading
+    const Vec3 di = b_[k] * (smoothing_ ? kernel_average(du_cell.data(), cells[k])
+                                        : du_cell[static_cast<std::size_t>(cells[k])]);
     dv_[i] = di / p1.mass[i];
     kicks += di;
   }
