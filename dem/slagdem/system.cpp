@@ -67,10 +67,10 @@ class ForceEngineImpl final : public ForceEngine {
     cc.pair_contacts = cc.wall_contacts = 0;
     if (pairs == nullptr) {
       const auto n_pairs = static_cast<std::uint32_t>(s.neighbor_list().pair_count());
-      pair_loop(s, p, cc, n_pairs, [](std::uint32_t m) { return m; });
+      pairs_of(s, p, cc, n_pairs, [](std::uint32_t m) { return m; });
     } else {
       const std::uint32_t* ks = pairs->data();
-      pair_loop(s, p, cc, static_cast<std::uint32_t>(pairs->size()), [ks](std::uint32_t m) { return ks[m]; });
+      pairs_of(s, p, cc, static_cast<std::uint32_t>(pairs->size()), [ks](std::uint32_t m) { return ks[m]; });
     }
     wall_loop(s, p, cc);
   }
@@ -81,11 +81,11 @@ class ForceEngineImpl final : public ForceEngine {
     ContactCounts& cc = ForceEngineAccess::counts(s);
     cc.pair_contacts = cc.wall_contacts = 0;
     const std::uint32_t* k1 = first.data();
-    pair_loop(s, p, cc, static_cast<std::uint32_t>(first.size()), [k1](std::uint32_t m) { return k1[m]; });
+    pairs_of(s, p, cc, static_cast<std::uint32_t>(first.size()), [k1](std::uint32_t m) { return k1[m]; });
     wall_loop(s, p, cc);
     between();
     const std::uint32_t* k2 = second.data();
-    pair_loop(s, p, cc, static_cast<std::uint32_t>(second.size()), [k2](std::uint32_t m) { return k2[m]; });
+    pairs_of(s, p, cc, static_cast<std::uint32_t>(second.size()), [k2](std::uint32_t m) { return k2[m]; });
   }
 
  private:
@@ -125,16 +125,7 @@ class ForceEngineImpl final : public ForceEngine {
       const double rsum = ri + p.radius[j];
       const double r2 = d.squaredNorm();
       if (r2 >= rsum * rsum) {
-        if (nl.slot[k] != NeighborList::kNoSlot) {
-          if constexpr (M::tangential_type::keep_after_separation) {
-            // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
-            double* hist = nl.history(k);
-            if (hist[kFlag] != 0.0)  // the contact just ended
-              for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
-          } else {
-            nl.release(k);  // the contact just ended: its history is zeroed and its slot given back
-          }
-        }
+        if (nl.slot[k] != NeighborList::kNoSlot) separated(nl, k);
         continue;
       }
       if (i != head) {
@@ -152,23 +143,7 @@ class ForceEngineImpl final : public ForceEngine {
       // where that particle is owned
       const int own = i < n_owned;
       double* hist = nl.slot[k] == NeighborList::kNoSlot ? nl.acquire(k) : nl.history(k);
-      Contact c;
-      c.dist = std::sqrt(r2);
-      c.n = d / c.dist;
-      c.delta = rsum - c.dist;
-      c.ri = ri;
-      c.rj = p.radius[j];
-      if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
-      c.reff = ri * c.rj / rsum;
-      c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      c.cri = ri - 0.5 * c.delta;
-      c.crj = c.rj - 0.5 * c.delta;
-      c.inv_inertia_i = p.inv_inertia[i];
-      c.inv_inertia_j = p.inv_inertia[j];
-      c.vr = p.v[i] - p.v[j];
-      c.wi = p.omega[i];
-      c.wj = p.omega[j];
-      c.wall = false;
+      const Contact c = pair_contact(s, p, i, j, d, r2, rsum, overlap_limit);
       if (hist[kFlag] == 0.0) {
         cc.pair_impacts += own;
         hist[kFlag] = 1.0;
@@ -187,21 +162,209 @@ class ForceEngineImpl final : public ForceEngine {
     }
   }
 
+  // Pair (i, j) at d = x_i - x_j (z wrapped), |d|^2 = r2 < rsum^2, rsum = r_i + r_j.
+  static Contact pair_contact(const System& s, const Particles& p, std::uint32_t i, std::uint32_t j, const Vec3& d,
+                              double r2, double rsum, double overlap_limit) {
+    Contact c;
+    c.dist = std::sqrt(r2);
+    c.n = d / c.dist;
+    c.delta = rsum - c.dist;
+    c.ri = p.radius[i];
+    c.rj = p.radius[j];
+    if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
+    c.reff = c.ri * c.rj / rsum;
+    c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    c.cri = c.ri - 0.5 * c.delta;
+    c.crj = c.rj - 0.5 * c.delta;
+    c.inv_inertia_i = p.inv_inertia[i];
+    c.inv_inertia_j = p.inv_inertia[j];
+    c.vr = p.v[i] - p.v[j];
+    c.wi = p.omega[i];
+    c.wj = p.omega[j];
+    c.wall = false;
+    return c;
+  }
+
+  template <class Pair>
+  void pairs_of(System& s, Particles& p, ContactCounts& cc, std::uint32_t count, Pair pair) {
+#if defined(SLAGDEM_HAVE_LANES)
+    if (s.lane_contacts()) return pair_loop_lanes(s, p, cc, count, pair);
+#endif
+    pair_loop(s, p, cc, count, pair);
+  }
+
+#if defined(SLAGDEM_HAVE_LANES)
+  // A pair that touches: its list index k, i and j, d = x_i - x_j (z wrapped), |d|^2, r_i + r_j.
+  struct Touching {
+    std::uint32_t k, i, j;
+    double r2, rsum;
+    Vec3 d;
+  };
+  std::vector<Touching> touching_;
+
+  // pair_loop's results, bit for bit, with the contacts evaluated two at a time in SIMD lanes:
+  // 1. in the list's order, the pairs that touch are collected, their history slots taken and their
+  //    impacts counted, and the slots of pairs that have just separated given back (the slot pool's
+  //    operations in pair_loop's order);
+  // 2. the touching pairs are evaluated in twos (an odd last one alone), and their forces and torques
+  //    added in pair_loop's order; each lane does the one-contact formulas' operations
+  //    (contact/lane_math.hpp), and a pair whose overlap is too large is reported where pair_loop
+  //    reports it.
+  template <class Pair>
+  void pair_loop_lanes(System& s, Particles& p, ContactCounts& cc, std::uint32_t count, Pair pair) {
+    using contact::lanes2::D2;
+    using contact::lanes2::V3;
+    const Geometry& g = s.geometry();
+    NeighborList& nl = ForceEngineAccess::neighbor_list(s);
+    const std::size_t n_owned = s.owned_count();
+    const std::uint32_t* heads = nl.heads.data();
+    const std::uint32_t* partners = nl.neighbors.data();
+    touching_.clear();
+    for (std::uint32_t m = 0; m < count; ++m) {
+      const std::uint32_t k = pair(m);
+      const std::uint32_t i = heads[k];
+      const std::uint32_t j = partners[k];
+      Vec3 d = p.x[i] - p.x[j];
+      d.z() = g.wrap_dz(d.z());
+      const double rsum = p.radius[i] + p.radius[j];
+      const double r2 = d.squaredNorm();
+      if (r2 >= rsum * rsum) {
+        if (nl.slot[k] != NeighborList::kNoSlot) separated(nl, k);
+        continue;
+      }
+      const int own = i < n_owned;
+      double* hist = nl.slot[k] == NeighborList::kNoSlot ? nl.acquire(k) : nl.history(k);
+      if (hist[kFlag] == 0.0) {
+        cc.pair_impacts += own;
+        hist[kFlag] = 1.0;
+      }
+      cc.pair_contacts += own;
+      touching_.push_back({k, i, j, r2, rsum, d});
+    }
+
+    const contact::PairTable& table = s.pairs();
+    const double dt = s.dt();
+    const double overlap_limit = s.config().guards.max_overlap_fraction;
+    std::uint8_t* const loaded = s.loaded_forces(p.size());
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t head = kNone;  // the particle whose sums fi, ti are open
+    Vec3 fi = Vec3::Zero();
+    Vec3 ti = Vec3::Zero();
+    auto add = [&](const Touching& t, const Vec3& f_i, const Vec3& torque_i, const Vec3& torque_j) {
+      if (t.i != head) {
+        if (head != kNone) {
+          p.f[head] += fi;
+          p.torque[head] += ti;
+        }
+        head = t.i;
+        loaded[t.i] = 1;
+        fi = Vec3::Zero();
+        ti = Vec3::Zero();
+      }
+      fi += f_i;
+      ti += torque_i;
+      p.f[t.j] -= f_i;
+      p.torque[t.j] += torque_j;
+      loaded[t.j] = 1;
+    };
+    auto check = [&](const Touching& t, double delta) {
+      const double r = std::min(p.radius[t.i], p.radius[t.j]);
+      if (delta > overlap_limit * r) overlap_fault(s, t.i, p.id[t.j], delta, r);
+    };
+    const std::size_t n = touching_.size();
+    std::size_t b = 0;
+    for (; b + 1 < n; b += 2) {
+      const Touching& a = touching_[b];
+      const Touching& e = touching_[b + 1];
+      contact::ContactT<V3> c;
+      const D2 rsum(a.rsum, e.rsum);
+      c.dist = sqrt(D2(a.r2, e.r2));
+      c.n = V3(a.d, e.d) / c.dist;
+      c.delta = rsum - c.dist;
+      c.ri = D2(p.radius[a.i], p.radius[e.i]);
+      c.rj = D2(p.radius[a.j], p.radius[e.j]);
+      c.reff = c.ri * c.rj / rsum;
+      const D2 mi(p.mass[a.i], p.mass[e.i]), mj(p.mass[a.j], p.mass[e.j]);
+      c.meff = mi * mj / (mi + mj);
+      c.cri = c.ri - 0.5 * c.delta;
+      c.crj = c.rj - 0.5 * c.delta;
+      c.inv_inertia_i = D2(p.inv_inertia[a.i], p.inv_inertia[e.i]);
+      c.inv_inertia_j = D2(p.inv_inertia[a.j], p.inv_inertia[e.j]);
+      c.vr = V3(p.v[a.i], p.v[e.i]) - V3(p.v[a.j], p.v[e.j]);
+      c.wi = V3(p.omega[a.i], p.omega[e.i]);
+      c.wj = V3(p.omega[a.j], p.omega[e.j]);
+      c.wall = false;
+      const contact::PairCoeffs2 pc(table(p.material[a.i], p.material[a.j]), table(p.material[e.i], p.material[e.j]));
+      const contact::ContactResultT<V3> r = M::evaluate(pc, c, contact::lanes2::Hist2{nl.history(a.k), nl.history(e.k)}, dt);
+      check(a, c.delta.lane0());
+      add(a, r.f_i.lane0(), r.torque_i.lane0(), r.torque_j.lane0());
+      check(e, c.delta.lane1());
+      add(e, r.f_i.lane1(), r.torque_i.lane1(), r.torque_j.lane1());
+    }
+    if (b < n) {
+      const Touching& a = touching_[b];
+      const Contact c = pair_contact(s, p, a.i, a.j, a.d, a.r2, a.rsum, overlap_limit);
+      const ContactResult r = M::evaluate(table(p.material[a.i], p.material[a.j]), c, nl.history(a.k), dt);
+      add(a, r.f_i, r.torque_i, r.torque_j);
+    }
+    if (head != kNone) {
+      p.f[head] += fi;
+      p.torque[head] += ti;
+    }
+  }
+#endif
+
+  // A listed pair with a history that no longer touches.
+  static void separated(NeighborList& nl, std::uint32_t k) {
+    if constexpr (M::tangential_type::keep_after_separation) {
+      // LIGGGHTS 3.8: xi is kept until the next list rebuild; the rolling history is cleared
+      double* hist = nl.history(k);
+      if (hist[kFlag] != 0.0)  // the contact just ended
+        for (int m = M::tangential_type::history_size; m < H; ++m) hist[m] = 0.0;
+    } else {
+      nl.release(k);  // the contact just ended: its history is zeroed and its slot given back
+    }
+  }
+
   // One particle against one wall: n points from the wall into the particle, s is the
   // centre's distance to the wall.
   static void wall_contact(System& s, Particles& p, std::size_t i, int wall, const Vec3& n, double dist,
                            const contact::PairCoeffs& pc, ContactCounts& cc, std::uint8_t* loaded) {
-    const double ri = p.radius[i];
-    if (dist >= ri) {
+    if (!wall_touches(s, p, i, wall, n, dist, cc)) return;
+    const Contact c = wall_contact_of(s, p, i, wall, n, dist);
+    const ContactResult r = M::evaluate(pc, c, p.wall_hist(i, wall), s.dt());
+    p.f[i] += r.f_i;
+    p.torque[i] += r.torque_i;
+    loaded[i] = 1;
+  }
+  // Whether particle i touches the wall (its history slot taken, the impact counted and a first
+  // touch recorded); if not, a slot it holds is given back.
+  static bool wall_touches(System& s, Particles& p, std::size_t i, int wall, const Vec3& n, double dist,
+                           ContactCounts& cc) {
+    if (dist >= p.radius[i]) {
       if (p.wall_slot_of(i, wall) != kNoWallSlot) p.wall_release(i, wall);  // the contact just ended
-      return;
+      return false;
     }
     double* hist = p.wall_slot_of(i, wall) == kNoWallSlot ? p.wall_acquire(i, wall) : p.wall_hist(i, wall);
+    if (hist[kWallFlag] == 0.0) {
+      ++cc.wall_impacts;
+      hist[kWallFlag] = 1.0;
+    }
+    ++cc.wall_contacts;
+    if (!p.touched_wall[i]) s.note_first_wall_contact(i, wall, n);
+    return true;
+  }
+  static void wall_overlap_check(const System& s, std::size_t i, int wall, double delta, double ri) {
+    if (delta > s.config().guards.max_overlap_fraction * ri) overlap_fault(s, i, wall == kCylinder ? -1 : -2, delta, ri);
+  }
+  static Contact wall_contact_of(const System& s, const Particles& p, std::size_t i, int wall, const Vec3& n,
+                                 double dist) {
+    const double ri = p.radius[i];
     Contact c;
     c.n = n;
     c.dist = dist;
     c.delta = ri - dist;
-    if (c.delta > s.config().guards.max_overlap_fraction * ri) overlap_fault(s, i, wall == kCylinder ? -1 : -2, c.delta, ri);
+    wall_overlap_check(s, i, wall, c.delta, ri);
     c.ri = ri;
     c.rj = 0.0;
     c.reff = ri;
@@ -214,19 +377,96 @@ class ForceEngineImpl final : public ForceEngine {
     c.wi = p.omega[i];
     c.wj = Vec3::Zero();
     c.wall = true;
-    if (hist[kWallFlag] == 0.0) {
-      ++cc.wall_impacts;
-      hist[kWallFlag] = 1.0;
-    }
-    ++cc.wall_contacts;
-    if (!p.touched_wall[i]) s.note_first_wall_contact(i, wall, n);
-    const ContactResult r = M::evaluate(pc, c, hist, s.dt());
-    p.f[i] += r.f_i;
-    p.torque[i] += r.torque_i;
-    loaded[i] = 1;
+    return c;
   }
 
+#if defined(SLAGDEM_HAVE_LANES)
+  // A particle touching a wall: its normal into the particle and its centre's distance to the wall.
+  struct WallTouching {
+    std::uint32_t i;
+    int wall;
+    const contact::PairCoeffs* pc;
+    double dist;
+    Vec3 n;
+  };
+  std::vector<WallTouching> wall_touching_;
+
+  // wall_loop's results, bit for bit, with the wall contacts evaluated two at a time in SIMD lanes
+  // (as pair_loop_lanes): the contacts are found, and their slots, impacts and first touches noted,
+  // in wall_loop's order; then evaluated in twos and added to the particles in that order.
+  void wall_loop_lanes(System& s, Particles& p, ContactCounts& cc) {
+    using contact::lanes2::D2;
+    using contact::lanes2::V3;
+    const Geometry& g = s.geometry();
+    const int wm = s.wall_material_index();
+    const contact::PairTable& table = s.pairs();
+    std::uint8_t* const loaded = s.loaded_forces(p.size());
+    wall_touching_.clear();
+    auto touch = [&](std::uint32_t i, int wall, const Vec3& n, double dist) {
+      if (wall_touches(s, p, i, wall, n, dist, cc)) wall_touching_.push_back({i, wall, &table(p.material[i], wm), dist, n});
+    };
+    const double R = g.cylinder_radius;
+    for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
+      const Vec3& x = p.x[i];
+      const double rho2 = x.x() * x.x() + x.y() * x.y();
+      const double ri = p.radius[i];
+      if (ri < R && rho2 < (R - ri) * (R - ri) * (1.0 - 1e-12)) {  // (wall_loop)
+        if (p.wall_slot_of(i, kCylinder) != kNoWallSlot) p.wall_release(i, kCylinder);
+        continue;
+      }
+      const double rho = std::sqrt(rho2);
+      touch(i, kCylinder, rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0), R - rho);
+    }
+    for (const std::uint32_t i : s.wall_candidates(kZMin)) touch(i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min);
+    for (const std::uint32_t i : s.wall_candidates(kZMax)) touch(i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z());
+
+    const double dt = s.dt();
+    auto add = [&](std::uint32_t i, const Vec3& f, const Vec3& torque) {
+      p.f[i] += f;
+      p.torque[i] += torque;
+      loaded[i] = 1;
+    };
+    const std::size_t n = wall_touching_.size();
+    std::size_t b = 0;
+    for (; b + 1 < n; b += 2) {
+      const WallTouching& a = wall_touching_[b];
+      const WallTouching& e = wall_touching_[b + 1];
+      contact::ContactT<V3> c;
+      c.n = V3(a.n, e.n);
+      c.dist = D2(a.dist, e.dist);
+      c.ri = D2(p.radius[a.i], p.radius[e.i]);
+      c.delta = c.ri - c.dist;
+      c.rj = D2(0.0, 0.0);
+      c.reff = c.ri;
+      c.meff = D2(p.mass[a.i], p.mass[e.i]);
+      c.cri = c.ri - 0.5 * c.delta;
+      c.crj = D2(0.0, 0.0);
+      c.inv_inertia_i = D2(p.inv_inertia[a.i], p.inv_inertia[e.i]);
+      c.inv_inertia_j = D2(0.0, 0.0);
+      c.vr = V3(p.v[a.i], p.v[e.i]);
+      c.wi = V3(p.omega[a.i], p.omega[e.i]);
+      c.wj = V3::Zero();
+      c.wall = true;
+      const contact::ContactResultT<V3> r = M::evaluate(
+          contact::PairCoeffs2(*a.pc, *e.pc), c, contact::lanes2::Hist2{p.wall_hist(a.i, a.wall), p.wall_hist(e.i, e.wall)}, dt);
+      wall_overlap_check(s, a.i, a.wall, c.delta.lane0(), p.radius[a.i]);
+      add(a.i, r.f_i.lane0(), r.torque_i.lane0());
+      wall_overlap_check(s, e.i, e.wall, c.delta.lane1(), p.radius[e.i]);
+      add(e.i, r.f_i.lane1(), r.torque_i.lane1());
+    }
+    if (b < n) {
+      const WallTouching& a = wall_touching_[b];
+      const Contact c = wall_contact_of(s, p, a.i, a.wall, a.n, a.dist);
+      const ContactResult r = M::evaluate(*a.pc, c, p.wall_hist(a.i, a.wall), dt);
+      add(a.i, r.f_i, r.torque_i);
+    }
+  }
+#endif
+
   void wall_loop(System& s, Particles& p, ContactCounts& cc) {
+#if defined(SLAGDEM_HAVE_LANES)
+    if (s.lane_contacts()) return wall_loop_lanes(s, p, cc);
+#endif
     const Geometry& g = s.geometry();
     const int wm = s.wall_material_index();
     const contact::PairTable& table = s.pairs();
@@ -650,6 +890,14 @@ void System::pass(PassState& ps) {
   }
   ps.e = e;
   ps.maxd2 = maxd2;
+}
+
+bool System::lane_contacts() const {
+#if defined(SLAGDEM_HAVE_LANES)
+  return lane_contacts_;
+#else
+  return false;
+#endif
 }
 
 bool System::lane_pass_active() const {

@@ -180,6 +180,10 @@ class System {
   void set_lane_pass(bool on) { lanes_ = on; }
   // Whether the lane pass runs for these particles (compiled in, on, and the particles uniform).
   bool lane_pass_active() const;
+  // The pair contacts are evaluated two at a time in SIMD lanes (on by default where the CPU has
+  // SSE2; contact/lane_math.hpp); off, one at a time. The same results either way.
+  void set_lane_contacts(bool on) { lane_contacts_ = on; }
+  bool lane_contacts() const;
   std::size_t visited_pair_count() const { return near_pairs_[0].size() + near_pairs_[1].size(); }
   // Called by the wall loop when particle i touches a wall for the first time, with n the wall's
   // normal into the particle: the system records the impact (WallImpact).
@@ -257,6 +261,7 @@ class System {
   double near_reach_ = -1.0;
   bool prune_ = true;
   bool lanes_ = true;
+  bool lane_contacts_ = true;
   std::vector<std::uint8_t> loaded_;
   // Whether every owned particle has the same radius, mass, inverse mass and inverse inertia (as
   // doubles, exactly), and those numbers: the pass then uses them instead of reading four arrays

@@ -27,9 +27,12 @@ struct Model {
   // doubles of history per contact: the tangential part first, then the rolling part
   static constexpr int history_size = Tangential::history_size + Rolling::history_size;
 
-  static ContactResult evaluate(const PairCoeffs& p, const Contact& c, double* hist, double dt) {
-    ContactResult out;
-    const NormalState ns = Normal::eval(p, c);
+  // One contact (PairCoeffs, Contact, double* history) or two in lanes (PairCoeffs2, ContactT<lanes2::V3>,
+  // lanes2::Hist2): the same formulas, the same bits per contact (lane_math.hpp).
+  template <class P, class V, class H>
+  static ContactResultT<V> evaluate(const P& p, const ContactT<V>& c, H hist, double dt) {
+    ContactResultT<V> out;
+    const NormalStateT<V> ns = Normal::eval(p, c);
     out.f_i = ns.fn * c.n;
     Cohesion::eval(p, c, out);
     Tangential::eval(p, c, ns, hist, dt, out);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "slagdem/case.hpp"
+#include "slagdem/contact/lane_math.hpp"
 #include "slagdem/vec.hpp"
 
 namespace slagdem::contact {
@@ -33,6 +34,16 @@ inline PairCoeffs make_pair_coeffs(const Material& a, const Material& b, const I
   p.restitution = in.restitution;
   return p;
 }
+
+#if defined(SLAGDEM_HAVE_LANES)
+// The coefficients of two contacts, lane 0 and lane 1 (lane_math.hpp).
+struct PairCoeffs2 {
+  lanes2::D2 y_eff, g_eff, beta, friction, rolling_friction, cohesion;
+  PairCoeffs2(const PairCoeffs& a, const PairCoeffs& b)
+      : y_eff(a.y_eff, b.y_eff), g_eff(a.g_eff, b.g_eff), beta(a.beta, b.beta), friction(a.friction, b.friction),
+        rolling_friction(a.rolling_friction, b.rolling_friction), cohesion(a.cohesion, b.cohesion) {}
+};
+#endif
 
 // Symmetric n x n table over the case's materials.
 class PairTable {

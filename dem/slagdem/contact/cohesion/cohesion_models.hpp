@@ -18,29 +18,34 @@ namespace slagdem::contact {
 struct CohesionNone {
   static constexpr const char* name = "none";
   static double area(const Contact&) { return 0.0; }
-  static void eval(const PairCoeffs&, const Contact&, ContactResult&) {}
+  template <class P, class V>
+  static void eval(const P&, const ContactT<V>&, ContactResultT<V>&) {}
 };
 
 struct CohesionSjkr {
   static constexpr const char* name = "sjkr";
-  static double area(const Contact& c) {
+  template <class V>
+  static num_t<V> area(const ContactT<V>& c) {
     if (c.wall) return pi * (c.ri * c.ri - c.dist * c.dist);
-    const double d = c.dist, ri = c.ri, rj = c.rj;
+    const num_t<V> d = c.dist, ri = c.ri, rj = c.rj;
     return -pi / 4.0 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) / (d * d);
   }
-  static void eval(const PairCoeffs& p, const Contact& c, ContactResult& out) {
+  template <class P, class V>
+  static void eval(const P& p, const ContactT<V>& c, ContactResultT<V>& out) {
     out.f_i -= (p.cohesion * area(c)) * c.n;
   }
 };
 
 struct CohesionPaperEq9 {
   static constexpr const char* name = "paper_eq9";
-  static double area(const Contact& c) {
-    const double r = c.wall ? c.ri : 2.0 * c.reff;
-    const double rd = r - c.delta;
+  template <class V>
+  static num_t<V> area(const ContactT<V>& c) {
+    const num_t<V> r = c.wall ? c.ri : 2.0 * c.reff;
+    const num_t<V> rd = r - c.delta;
     return pi / 4.0 * (r * r - rd * rd);
   }
-  static void eval(const PairCoeffs& p, const Contact& c, ContactResult& out) {
+  template <class P, class V>
+  static void eval(const P& p, const ContactT<V>& c, ContactResultT<V>& out) {
     out.f_i -= (p.cohesion * area(c)) * c.n;
   }
 };

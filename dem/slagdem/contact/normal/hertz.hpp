@@ -17,15 +17,17 @@ struct Hertz {
   static constexpr const char* name = "hertz";
   static constexpr double sqrt_five_sixths = 0.91287092917527685576;
 
-  static NormalState eval(const PairCoeffs& p, const Contact& c) {
-    NormalState s;
-    const double sq = std::sqrt(c.reff * c.delta);
-    const double sn = 2.0 * p.y_eff * sq;
-    const double st = 8.0 * p.g_eff * sq;
+  template <class P, class V>
+  static NormalStateT<V> eval(const P& p, const ContactT<V>& c) {
+    using std::sqrt;
+    NormalStateT<V> s;
+    const num_t<V> sq = sqrt(c.reff * c.delta);
+    const num_t<V> sn = 2.0 * p.y_eff * sq;
+    const num_t<V> st = 8.0 * p.g_eff * sq;
     s.kn = 4.0 / 3.0 * p.y_eff * sq;
     s.kt = st;
-    s.gamman = -2.0 * sqrt_five_sixths * p.beta * std::sqrt(sn * c.meff);
-    s.gammat = -2.0 * sqrt_five_sixths * p.beta * std::sqrt(st * c.meff);
+    s.gamman = -2.0 * sqrt_five_sixths * p.beta * sqrt(sn * c.meff);
+    s.gammat = -2.0 * sqrt_five_sixths * p.beta * sqrt(st * c.meff);
     s.vn = c.vr.dot(c.n);
     s.fn = s.kn * c.delta - s.gamman * s.vn;
     return s;

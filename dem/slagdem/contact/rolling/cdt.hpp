@@ -19,18 +19,20 @@ struct RollingCdt {
   static constexpr const char* name = "cdt";
   static constexpr int history_size = 0;
 
-  static Vec3 torque(const PairCoeffs& p, const Contact& c, const NormalState& ns) {
-    const Vec3 wr = c.wi - c.wj;
-    const double mag = wr.norm();
-    if (!(mag > 0.0)) return Vec3::Zero();
-    Vec3 m = (p.rolling_friction * ns.kn * c.delta * c.reff / mag) * wr;
+  // (zero where |w_i - w_j| is not > 0)
+  template <class P, class V>
+  static V torque(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns) {
+    const V wr = c.wi - c.wj;
+    const num_t<V> mag = wr.norm();
+    V m = (p.rolling_friction * ns.kn * c.delta * c.reff / mag) * wr;
     m -= m.dot(c.n) * c.n;
-    return m;
+    return select(mag > 0.0, m, V(V::Zero()));
   }
 
-  static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double*, double,
-                   ContactResult& out) {
-    const Vec3 m = torque(p, c, ns);
+  template <class P, class V, class H>
+  static void eval(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns, H, double,
+                   ContactResultT<V>& out) {
+    const V m = torque(p, c, ns);
     out.torque_i -= m;
     out.torque_j += m;
   }
@@ -45,17 +47,16 @@ struct RollingCdtNoReverse {
   static constexpr const char* name = "cdt_noreverse";
   static constexpr int history_size = 0;
 
-  static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double*,
-                   double dt, ContactResult& out) {
-    Vec3 m = RollingCdt::torque(p, c, ns);
-    const double mmag = m.norm();
-    if (mmag > 0.0) {
-      Vec3 wr = c.wi - c.wj;
-      wr -= wr.dot(c.n) * c.n;
-      // change of the relative rotation over one step under torque m: dt (1/I_i + 1/I_j) |m|
-      const double cap = wr.norm() / (dt * (c.inv_inertia_i + c.inv_inertia_j));
-      if (mmag > cap) m *= cap / mmag;
-    }
+  template <class P, class V, class H>
+  static void eval(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns, H, double dt,
+                   ContactResultT<V>& out) {
+    V m = RollingCdt::torque(p, c, ns);
+    const num_t<V> mmag = m.norm();
+    V wr = c.wi - c.wj;
+    wr -= wr.dot(c.n) * c.n;
+    // change of the relative rotation over one step under torque m: dt (1/I_i + 1/I_j) |m|
+    const num_t<V> cap = wr.norm() / (dt * (c.inv_inertia_i + c.inv_inertia_j));
+    m = select((mmag > 0.0) & (mmag > cap), V(m * (cap / mmag)), m);
     out.torque_i -= m;
     out.torque_j += m;
   }

@@ -17,19 +17,19 @@ struct RollingEpsd2 {
   static constexpr const char* name = "epsd2";
   static constexpr int history_size = 3;  // M_r [N m]
 
-  static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double* hist,
-                   double dt, ContactResult& out) {
-    Vec3 wr = c.wall ? Vec3(c.wi * (c.cri / c.dist)) : Vec3(c.wi - c.wj);
+  template <class P, class V, class H>
+  static void eval(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns, H hist, double dt,
+                   ContactResultT<V>& out) {
+    using std::fabs;
+    V wr = c.wall ? V(c.wi * (c.cri / c.dist)) : V(c.wi - c.wj);
     wr -= wr.dot(c.n) * c.n;
-    const double kr = ns.kt * c.reff * c.reff;
-    Vec3 m(hist[0], hist[1], hist[2]);
+    const num_t<V> kr = ns.kt * c.reff * c.reff;
+    V m = load3(hist, 0);
     m += (dt * kr) * wr;
-    const double mag = m.norm();
-    const double limit = std::fabs(ns.fn) * c.reff * p.rolling_friction;
-    if (mag > limit) m *= limit / mag;
-    hist[0] = m.x();
-    hist[1] = m.y();
-    hist[2] = m.z();
+    const num_t<V> mag = m.norm();
+    const num_t<V> limit = fabs(ns.fn) * c.reff * p.rolling_friction;
+    m = select(mag > limit, V(m * (limit / mag)), m);
+    store3(hist, 0, m);
     out.torque_i -= m;
     out.torque_j += m;
   }

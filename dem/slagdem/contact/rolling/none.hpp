@@ -9,8 +9,8 @@ namespace slagdem::contact {
 struct RollingNone {
   static constexpr const char* name = "none";
   static constexpr int history_size = 0;
-  static void eval(const PairCoeffs&, const Contact&, const NormalState&, double*, double,
-                   ContactResult&) {}
+  template <class P, class V, class H>
+  static void eval(const P&, const ContactT<V>&, const NormalStateT<V>&, H, double, ContactResultT<V>&) {}
 };
 
 }  // namespace slagdem::contact

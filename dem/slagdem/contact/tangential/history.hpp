@@ -20,30 +20,27 @@ struct TangentialHistory {
   // xi is forgotten when the contact ends
   static constexpr bool keep_after_separation = false;
 
-  static void eval(const PairCoeffs& p, const Contact& c, const NormalState& ns, double* hist,
-                   double dt, ContactResult& out) {
-    const Vec3 vt = c.vr - ns.vn * c.n;
-    const Vec3 wr = c.cri * c.wi + c.crj * c.wj;
-    const Vec3 vtr = vt + c.n.cross(wr);
-    Vec3 xi(hist[0] + vtr.x() * dt, hist[1] + vtr.y() * dt, hist[2] + vtr.z() * dt);
+  // (sliding or sticking is a select, not a branch: both are computed and one is kept)
+  template <class P, class V, class H>
+  static void eval(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns, H hist, double dt,
+                   ContactResultT<V>& out) {
+    using std::fabs;
+    const V vt = c.vr - ns.vn * c.n;
+    const V wr = c.cri * c.wi + c.crj * c.wj;
+    const V vtr = vt + c.n.cross(wr);
+    V xi = load3(hist, 0) + vtr * dt;
     xi -= xi.dot(c.n) * c.n;
-    Vec3 ft = -ns.kt * xi;
-    const double ft_shear = ns.kt * xi.norm();
-    const double ft_limit = p.friction * std::fabs(ns.fn);
-    if (ft_shear > ft_limit) {
-      if (ft_shear > 0.0) {
-        ft *= ft_limit / ft_shear;
-        xi = -ft / ns.kt;
-      } else {
-        ft.setZero();
-      }
-    } else {
-      ft -= ns.gammat * vtr;
-    }
-    hist[0] = xi.x();
-    hist[1] = xi.y();
-    hist[2] = xi.z();
-    const Vec3 nxf = c.n.cross(ft);
+    const V ft_stick = -ns.kt * xi;
+    const num_t<V> ft_shear = ns.kt * xi.norm();
+    const num_t<V> ft_limit = p.friction * fabs(ns.fn);
+    const auto slide = ft_shear > ft_limit;
+    const auto positive = ft_shear > 0.0;
+    // sliding: F_t onto the limit, xi = -F_t/k_t (F_t = 0 and xi kept if |F_t| is 0)
+    const V ft_slide = ft_stick * (ft_limit / ft_shear);
+    const V ft = select(slide, select(positive, ft_slide, V(V::Zero())), V(ft_stick - ns.gammat * vtr));
+    xi = select(slide & positive, V(-ft_slide / ns.kt), xi);
+    store3(hist, 0, xi);
+    const V nxf = c.n.cross(ft);
     out.f_i += ft;
     out.torque_i -= c.cri * nxf;
     out.torque_j -= c.crj * nxf;
