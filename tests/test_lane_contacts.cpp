@@ -6,6 +6,7 @@
 // bit, and sliding and sticking contacts, odd and even contact counts must all have occurred.
 #include <gtest/gtest.h>
 
+#include <cfenv>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -149,11 +150,18 @@ void compare_lanes_on_random_contacts(const Models& names) {
   for (int t = 0; t < 4000; ++t) {
     const bool wall = t % 2 == 1;
     const contact::PairCoeffs p0 = coeffs(), p1 = coeffs();
-    const contact::Contact c0 = contact_of(wall), c1 = contact_of(wall);
+    const contact::Contact c0 = contact_of(wall);
+    contact::Contact c1 = contact_of(wall);
     double h0[8] = {0}, h1[8] = {0};
     for (int m = 0; m < H; ++m) {  // from none to far beyond the limits
       h0[m] = std::pow(10.0, -12.0 + 8.0 * u(rng)) * (u(rng) - 0.5);
       h1[m] = std::pow(10.0, -12.0 + 8.0 * u(rng)) * (u(rng) - 0.5);
+    }
+    if (t % 7 == 0) {  // lane 1 at rest, no history: zero shear, zero relative spin (quotients of 0)
+      c1.vr.setZero();
+      c1.wi.setZero();
+      c1.wj.setZero();
+      std::fill(h1, h1 + 8, 0.0);
     }
     double g0[8], g1[8];
     std::copy(h0, h0 + 8, g0);
@@ -196,7 +204,13 @@ void compare_lanes_on_random_contacts(const Models& names) {
   EXPECT_GT(sticking, 400);
 }
 
+// With division by zero, invalid operations and overflow trapping (as in OpenFOAM's solvers, which
+// run the DEM through the coupling): a side of a select that is not kept must not raise them.
 TEST(LaneModels, EachLaneIsTheOneContactFormula) {
+  feenableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW);
+  struct Untrap {
+    ~Untrap() { fedisableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW); }
+  } untrap;
   for (const char* t : {"history", "history_liggghts"})
     for (const char* r : {"none", "cdt", "epsd2", "cdt_noreverse"})
       for (const char* co : {"none", "sjkr", "paper_eq9"}) {

@@ -89,6 +89,48 @@ TEST(NeighborList, DenseAndDiluteRandomConfigurations) {
   }
 }
 
+// The cells' two groupings (CellGrid: by cell where the cells are few, by bucket otherwise) give the
+// same list, pair for pair in the same order (the order the forces are summed in), on dense,
+// dilute, polydisperse, periodic and walled configurations; and a grid of many more cells than
+// particles falls back to the buckets.
+TEST(NeighborList, DenseCellsAndBucketsGiveTheSameList) {
+  std::mt19937_64 rng(9);
+  struct Config {
+    double radius, rmin, rmax, skin;
+    std::size_t n;
+    ZBoundary z;
+  };
+  for (const Config& k : {Config{0.0015, 1e-4, 1e-4, 5e-5, 3000, ZBoundary::periodic},
+                          Config{0.0015, 0.5e-4, 1.5e-4, 5e-5, 3000, ZBoundary::walls},
+                          Config{0.02, 1e-4, 1e-4, 5e-5, 2000, ZBoundary::periodic},
+                          Config{0.003, 0.3e-4, 1.2e-4, 2e-4, 2000, ZBoundary::periodic}}) {
+    Case c = make_case(Coeffs{}, Coeffs{});
+    c.domain.cylinder_radius = k.radius;
+    c.domain.z_boundary = k.z;
+    c.neighbor.skin = k.skin;
+    const std::vector<Body> b = uniform_bodies(rng, k.n, k.radius, 0.0, 0.001, k.rmin, k.rmax);
+    const Particles p = make_particles(b, walls_of(c));
+    const Geometry g = Geometry::of(c.domain);
+    NeighborList dense, buckets;
+    dense.build(p, p.x, g, k.skin, 4, NeighborList::Saved{}, p.size(), true);
+    buckets.build(p, p.x, g, k.skin, 4, NeighborList::Saved{}, p.size(), false);
+    ASSERT_TRUE(dense.grid.dense());
+    ASSERT_FALSE(buckets.grid.dense());
+    EXPECT_GT(dense.pair_count(), 50u);
+    EXPECT_EQ(dense.offsets, buckets.offsets);
+    EXPECT_EQ(dense.neighbors, buckets.neighbors);
+    EXPECT_EQ(dense.heads, buckets.heads);
+    EXPECT_EQ(dense.grid.by_cell(), buckets.grid.by_cell());
+  }
+  Case c = make_case(Coeffs{}, Coeffs{});
+  c.domain.cylinder_radius = 0.1;  // 800 x 800 x 4 cells for 500 particles
+  const std::vector<Body> b = uniform_bodies(rng, 500, 0.1, 0.0, 0.001, 1e-4, 1e-4);
+  const Particles p = make_particles(b, walls_of(c));
+  NeighborList nl;
+  nl.build(p, p.x, Geometry::of(c.domain), c.neighbor.skin, 4, NeighborList::Saved{}, p.size(), true);
+  EXPECT_FALSE(nl.grid.dense());
+}
+
 TEST(NeighborList, AcrossThePeriodicBoundary) {
   std::mt19937_64 rng(2);
   // heights giving a grid of 4 layers, exactly 3 layers, and fewer than 3 (one layer + minimum image)

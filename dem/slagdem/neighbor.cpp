@@ -15,7 +15,7 @@ std::uint32_t CellGrid::cell_index(const Vec3& p) const {
   return static_cast<std::uint32_t>((iz * ny + iy) * nx + ix);
 }
 
-void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_min) {
+void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_min, bool dense) {
   const double w = 2.0 * g.cylinder_radius;
   // cells of at least cell_min, and few enough that a cell index fits in 31 bits
   double h = cell_min;
@@ -31,23 +31,33 @@ void CellGrid::build(const std::vector<Vec3>& x, const Geometry& g, double cell_
   hz = g.lz() / nz;
   const std::size_t n = x.size();
   const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
+  cell_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cell_of[i] = cell_index(x[i]);
+  // counting sorts (by cell or by bucket); placing from the last particle down keeps increasing order
+  if (dense && ncell <= kDensePerParticle * n + kDenseExtra) {
+    cell_start.assign(ncell + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i]];
+    for (std::size_t c = 1; c <= ncell; ++c) cell_start[c] += cell_start[c - 1];  // ends
+    cell_items.resize(n);
+    for (std::size_t i = n; i-- > 0;) cell_items[--cell_start[cell_of[i]]] = static_cast<std::uint32_t>(i);
+    bucket_start.clear();
+    bucket_items.clear();
+    return;
+  }
+  cell_start.clear();
+  cell_items.clear();
   std::size_t nb = 1024;
   while (nb < n && nb < ncell) nb *= 2;
   bucket_mask = static_cast<std::uint32_t>(nb - 1);
-  // counting sort by bucket; placing from the last particle down keeps increasing order
   bucket_start.assign(nb + 1, 0);
-  cell_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cell_index(x[i]);
-    cell_of[i] = c;
-    ++bucket_start[bucket(c)];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++bucket_start[bucket(cell_of[i])];
   for (std::size_t b = 1; b <= nb; ++b) bucket_start[b] += bucket_start[b - 1];  // ends
   bucket_items.resize(n);
   for (std::size_t i = n; i-- > 0;) bucket_items[--bucket_start[bucket(cell_of[i])]] = static_cast<std::uint32_t>(i);
 }
 
 std::vector<std::uint32_t> CellGrid::by_cell() const {
+  if (dense()) return cell_items;
   // stable LSD radix sort of the particle indices by cell index, 16 bits at a time
   const std::size_t n = cell_of.size();
   std::vector<std::uint32_t> a(n), b(n);
@@ -70,6 +80,11 @@ std::vector<std::uint32_t> CellGrid::by_cell() const {
 
 void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin,
                          int hist_size, const Saved& saved, std::size_t n_owned) {
+  build(p, x, g, skin, hist_size, saved, n_owned, true);
+}
+
+void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin,
+                         int hist_size, const Saved& saved, std::size_t n_owned, bool dense_cells) {
   history_size = hist_size;
   const std::size_t n = p.size();
   if (n == 0) {  // (a process of a decomposed run may hold no particle)
@@ -84,10 +99,12 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
   }
   double rmax = 0.0;
   for (double r : p.radius) rmax = std::max(rmax, r);
-  grid.build(x, g, 2.0 * rmax + skin);
+  grid.build(x, g, 2.0 * rmax + skin, dense_cells);
 
   // Calls visit(j) for each listed partner j of particle i (pairs closer than ri + rj + skin,
-  // j of higher id), in a fixed order.
+  // j of higher id), in a fixed order: by cell (z, y, x offsets from -1 to 1), by index within a
+  // cell. With the dense grouping, the three cells of a row are one run of cell_items (the same
+  // order without looking up three buckets and skipping their other cells' particles).
   const int zr = grid.nz == 1 ? 0 : 1;
   auto for_each_partner = [&](std::size_t i, auto&& visit) {
     const Vec3 xi = x[i];
@@ -96,6 +113,14 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
     const bool ghost_i = i >= n_owned;
     const int c = static_cast<int>(grid.cell_of[i]);  // < 2^31
     const int ix = c % grid.nx, iy = (c / grid.nx) % grid.ny, iz = c / (grid.nx * grid.ny);
+    auto candidate = [&](std::uint32_t j) {
+      if (p.id[j] <= idi || (ghost_i && j >= n_owned)) return;
+      const double ddx = xi.x() - x[j].x();
+      const double ddy = xi.y() - x[j].y();
+      const double ddz = g.wrap_dz(xi.z() - x[j].z());
+      const double cut = ri + p.radius[j] + skin;
+      if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) visit(j);
+    };
     for (int dz = -zr; dz <= zr; ++dz) {
       int jz = iz + dz;
       if (jz < 0 || jz >= grid.nz) {
@@ -105,6 +130,13 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
       for (int dy = -1; dy <= 1; ++dy) {
         const int jy = iy + dy;
         if (jy < 0 || jy >= grid.ny) continue;
+        if (grid.dense()) {
+          const auto row = static_cast<std::uint32_t>((jz * grid.ny + jy) * grid.nx);
+          const std::uint32_t end = grid.cell_start[row + static_cast<std::uint32_t>(std::min(ix + 1, grid.nx - 1)) + 1];
+          for (std::uint32_t k = grid.cell_start[row + static_cast<std::uint32_t>(std::max(ix - 1, 0))]; k < end; ++k)
+            candidate(grid.cell_items[k]);
+          continue;
+        }
         for (int dx = -1; dx <= 1; ++dx) {
           const int jx = ix + dx;
           if (jx < 0 || jx >= grid.nx) continue;
@@ -112,12 +144,7 @@ void NeighborList::build(const Particles& p, const std::vector<Vec3>& x, const G
           const std::uint32_t b = grid.bucket(cc);
           for (std::uint32_t k = grid.bucket_start[b]; k < grid.bucket_start[b + 1]; ++k) {
             const std::uint32_t j = grid.bucket_items[k];
-            if (grid.cell_of[j] != cc || p.id[j] <= idi || (ghost_i && j >= n_owned)) continue;
-            const double ddx = xi.x() - x[j].x();
-            const double ddy = xi.y() - x[j].y();
-            const double ddz = g.wrap_dz(xi.z() - x[j].z());
-            const double cut = ri + p.radius[j] + skin;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) visit(j);
+            if (grid.cell_of[j] == cc) candidate(j);
           }
         }
       }

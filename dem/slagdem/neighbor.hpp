@@ -35,13 +35,20 @@ struct Geometry {
   }
 };
 
-// Cells of edge >= cell_min over the cylinder's bounding box. Only the particles' cells are
-// stored: particles are grouped by bucket (cell index modulo a power of two near the particle
-// count), so the memory is a few bytes per particle whatever the number of cells; a bucket's
-// particles of one cell come in increasing index order.
+// Cells of edge >= cell_min over the cylinder's bounding box. Where the cells are few (at most
+// kDensePerParticle per particle, plus kDenseExtra) the particles are grouped by cell, with each
+// cell's start (cell_start): the cells ix-1..ix+1 of a row of cells are one run of cell_items.
+// Otherwise only the particles' cells are stored: particles are grouped by bucket (cell index
+// modulo a power of two near the particle count), so the memory is a few bytes per particle
+// whatever the number of cells. Either way a cell's particles come in increasing index order.
 class CellGrid {
  public:
-  void build(const std::vector<Vec3>& x, const Geometry& g, double cell_min);
+  static constexpr std::size_t kDensePerParticle = 24, kDenseExtra = 1u << 16;
+  // dense = false: buckets only (the dense grouping is then not built)
+  void build(const std::vector<Vec3>& x, const Geometry& g, double cell_min, bool dense = true);
+  bool dense() const { return !cell_start.empty(); }
+  std::vector<std::uint32_t> cell_start;  // ncell + 1 offsets into cell_items (empty: buckets instead)
+  std::vector<std::uint32_t> cell_items;  // particle indices by cell, increasing within a cell
   int nx = 0, ny = 0, nz = 0;
   double x0 = 0.0, y0 = 0.0, z0 = 0.0, hx = 0.0, hy = 0.0, hz = 0.0;
   std::uint32_t bucket_mask = 0;
@@ -64,6 +71,9 @@ class NeighborList {
   // processes): pairs of two ghosts are not listed.
   void build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin, int history_size,
              const Saved& saved, std::size_t n_owned = static_cast<std::size_t>(-1));
+  // The same with the cells' dense grouping allowed or not (CellGrid): the same list either way.
+  void build(const Particles& p, const std::vector<Vec3>& x, const Geometry& g, double skin, int history_size,
+             const Saved& saved, std::size_t n_owned, bool dense_cells);
   std::size_t pair_count() const { return neighbors.size(); }
 
   static constexpr std::uint32_t kNoSlot = 0xffffffffu;

@@ -6,7 +6,10 @@
 // on that lane, in the scalar code's order: the vector operations follow Eigen's order for a Vec3
 // (dot: (x x + y y) + z z; cross: Eigen's three differences; v / s: each component divided), and no
 // multiply is fused with an add. A branch of the scalar code is a select: both sides are computed
-// and one is kept, per lane, so two contacts in two lanes give the bits of each alone.
+// and one is kept, per lane, so two contacts in two lanes give the bits of each alone. A quotient
+// that only the kept side uses is taken with quotient_where, so that the side not kept divides
+// by no zero (a process that traps floating-point exceptions, as OpenFOAM's solvers do, must not
+// stop on a result that is thrown away).
 #pragma once
 
 #include <cmath>
@@ -19,6 +22,8 @@ namespace slagdem::contact {
 
 // ---- one contact: double and Vec3
 inline double select(bool m, double a, double b) { return m ? a : b; }
+// a / b where m holds, else 1 (no division)
+inline double quotient_where(bool m, double a, double b) { return m ? a / b : 1.0; }
 inline Vec3 select(bool m, const Vec3& a, const Vec3& b) { return m ? a : b; }
 inline Vec3 load3(const double* h, int o) { return Vec3(h[o], h[o + 1], h[o + 2]); }
 inline void store3(double* h, int o, const Vec3& v) {
@@ -44,6 +49,7 @@ struct D2 {
   __m128d v;
   D2() = default;
   explicit D2(__m128d x) : v(x) {}
+  explicit D2(double both) : v(_mm_set1_pd(both)) {}
   D2(double lane0, double lane1) : v(_mm_set_pd(lane1, lane0)) {}
   double lane0() const { return _mm_cvtsd_f64(v); }
   double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
@@ -74,6 +80,11 @@ inline M2 operator>(D2 a, D2 b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
 inline M2 operator>(D2 a, double b) { return a > bc(b); }
 inline M2 operator&(M2 a, M2 b) { return {_mm_and_pd(a.m, b.m)}; }
 inline D2 select(M2 m, D2 a, D2 b) { return D2(_mm_or_pd(_mm_and_pd(m.m, a.v), _mm_andnot_pd(m.m, b.v))); }
+// a / b in the lanes where m holds, 1 in the others (which divide 1 by 1)
+inline D2 quotient_where(M2 m, D2 a, D2 b) {
+  const D2 one = bc(1.0);
+  return select(m, a, one) / select(m, b, one);
+}
 
 // two 3-vectors: x, y and z each a D2, with the members of Eigen's Vec3 the models use
 struct V3 {

@@ -24,9 +24,10 @@ struct RollingCdt {
   static V torque(const P& p, const ContactT<V>& c, const NormalStateT<V>& ns) {
     const V wr = c.wi - c.wj;
     const num_t<V> mag = wr.norm();
-    V m = (p.rolling_friction * ns.kn * c.delta * c.reff / mag) * wr;
+    const auto spinning = mag > 0.0;
+    V m = quotient_where(spinning, p.rolling_friction * ns.kn * c.delta * c.reff, mag) * wr;
     m -= m.dot(c.n) * c.n;
-    return select(mag > 0.0, m, V(V::Zero()));
+    return select(spinning, m, V(V::Zero()));
   }
 
   template <class P, class V, class H>
@@ -56,7 +57,8 @@ struct RollingCdtNoReverse {
     wr -= wr.dot(c.n) * c.n;
     // change of the relative rotation over one step under torque m: dt (1/I_i + 1/I_j) |m|
     const num_t<V> cap = wr.norm() / (dt * (c.inv_inertia_i + c.inv_inertia_j));
-    m = select((mmag > 0.0) & (mmag > cap), V(m * (cap / mmag)), m);
+    const auto capped = (mmag > 0.0) & (mmag > cap);
+    m = select(capped, V(m * quotient_where(capped, cap, mmag)), m);
     out.torque_i -= m;
     out.torque_j += m;
   }

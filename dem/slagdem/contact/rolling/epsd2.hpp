@@ -28,7 +28,8 @@ struct RollingEpsd2 {
     m += (dt * kr) * wr;
     const num_t<V> mag = m.norm();
     const num_t<V> limit = fabs(ns.fn) * c.reff * p.rolling_friction;
-    m = select(mag > limit, V(m * (limit / mag)), m);
+    const auto capped = mag > limit;
+    m = select(capped, V(m * quotient_where(capped, limit, mag)), m);
     store3(hist, 0, m);
     out.torque_i -= m;
     out.torque_j += m;

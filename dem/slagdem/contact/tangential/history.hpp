@@ -35,10 +35,11 @@ struct TangentialHistory {
     const num_t<V> ft_limit = p.friction * fabs(ns.fn);
     const auto slide = ft_shear > ft_limit;
     const auto positive = ft_shear > 0.0;
+    const auto scaled = slide & positive;
     // sliding: F_t onto the limit, xi = -F_t/k_t (F_t = 0 and xi kept if |F_t| is 0)
-    const V ft_slide = ft_stick * (ft_limit / ft_shear);
+    const V ft_slide = ft_stick * quotient_where(scaled, ft_limit, ft_shear);
     const V ft = select(slide, select(positive, ft_slide, V(V::Zero())), V(ft_stick - ns.gammat * vtr));
-    xi = select(slide & positive, V(-ft_slide / ns.kt), xi);
+    xi = select(scaled, V(-ft_slide / select(scaled, ns.kt, num_t<V>(1.0))), xi);
     store3(hist, 0, xi);
     const V nxf = c.n.cross(ft);
     out.f_i += ft;
