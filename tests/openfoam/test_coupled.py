@@ -737,5 +737,73 @@ class BadDemInput(unittest.TestCase):
         self.assertIn("the output folder exists", out)
 
 
+class Calibration(unittest.TestCase):
+    """tools/openfoam/calibrate_swirl.py: a point of the sweep (the NSP-NSW coupled slice case at
+    <u_theta> = 6 m/s, 4000 DEM steps) run, kept, its state saved, restored into another folder (as on
+    another machine) and continued to a later end: the same DEM state, energies and gas velocity as the
+    point run there in one go, bit for bit. The report against a body-force run of known impacts, and
+    the interpolated <u_theta> between two whole runs."""
+
+    TOOL = os.path.join(SOURCE, "tools", "openfoam", "calibrate_swirl.py")
+
+    def tool(self, *args, check=True):
+        return run([sys.executable, self.TOOL, *args], WORK, check=check)
+
+    def point(self, out):
+        return os.path.join(WORK, "calibration", out, "u6", "nsp-nsw", "slice")
+
+    def test_run_save_restore_continue_report(self):
+        base = os.path.join(WORK, "calibration")
+        shutil.rmtree(base, ignore_errors=True)
+        state = os.path.join(base, "state")
+        common = ["--utheta", "6", "--regimes", "nsp-nsw", "--state", state]
+        p = self.tool("run", *common, "--end-time", "2e-5", "--out", os.path.join(base, "A"))
+        self.assertIn("finished; state saved", p.stdout)
+        saved = os.path.join(state, "u6", "nsp-nsw")
+        for f in ("2e-05/U.gz", "dem/checkpoints/step-000000002000.ckpt.gz", "dem/energy.csv.gz",
+                  "dem/summary.json", "coupling.csv.gz"):
+            self.assertTrue(os.path.isfile(os.path.join(saved, f)), f)
+        p = self.tool("run", *common, "--end-time", "2e-5", "--out", os.path.join(base, "A"))
+        self.assertIn("finished, kept", p.stdout)
+        # another machine: the state restored into a new folder, continued to 4e-5 s
+        p = self.tool("run", *common, "--end-time", "4e-5", "--out", os.path.join(base, "B"))
+        self.assertIn("restored from", p.stdout)
+        self.assertIn("from t = 2e-05 s to 4e-05 s", p.stdout)
+        # the same point in one go
+        self.tool("run", "--utheta", "6", "--regimes", "nsp-nsw", "--state", os.path.join(base, "state2"),
+                  "--end-time", "4e-5", "--out", os.path.join(base, "C"))
+        b, c = self.point("B"), self.point("C")
+        for f in ("dem/final_state.csv", "dem/energy.csv", "4e-05/U"):
+            with open(os.path.join(b, f), "rb") as fb, open(os.path.join(c, f), "rb") as fc:
+                self.assertEqual(fb.read(), fc.read(), f)
+        with open(os.path.join(b, "dem", "energy.csv")) as f:
+            self.assertEqual(int(list(csv.DictReader(f))[-1]["step"]), 4000)
+        # the report: a body-force run whose first impacts have speeds 2 and 4 m/s (mean 3)
+        bf = os.path.join(base, "body-force", "nsp-nsw-slice")
+        os.makedirs(bf)
+        with open(os.path.join(bf, "wall_impacts.csv"), "w") as f:
+            f.write("id,step,time,x,y,z,normal_speed,tangential_speed,speed,angle_deg,wall\n1,1,0.01,0,0,0,1,1,2,30,cylinder\n"
+                    "2,2,0.02,0,0,0,1,1,4,50,cylinder\n")
+        md = os.path.join(base, "calibration.md")
+        self.tool("report", "--regimes", "nsp-nsw", "--state", state, "--out", os.path.join(base, "B"),
+                  "--body-force", os.path.join(base, "body-force"), "--markdown", md)
+        with open(md) as f:
+            text = f.read()
+        self.assertIn("2 impacts, speed mean / std 3 / 1 m/s", text)
+        self.assertIn("| 6 | whole run | 0 |", text)  # no particle reaches the wall in 40 us
+        self.assertIn("none (no two whole runs bracket it)", text)
+        p = self.tool("run", "--regimes", "nsp-nsw", "--out", os.path.join(base, "B"), check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("give --utheta", p.stdout)
+
+    def test_matching_utheta(self):
+        sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))
+        import calibrate_swirl
+        pts = [(6.0, {"speed_mean": 3.0}), (10.0, {"speed_mean": 5.0}), (8.0, {"speed_mean": 4.0})]
+        self.assertAlmostEqual(calibrate_swirl.matching_utheta(pts, 3.5), 7.0, places=12)
+        self.assertAlmostEqual(calibrate_swirl.matching_utheta(pts, 4.5), 9.0, places=12)
+        self.assertIsNone(calibrate_swirl.matching_utheta(pts, 5.5))
+
+
 if __name__ == "__main__":
     unittest.main()
