@@ -415,6 +415,25 @@ TEST(CaseErrors, EndOfTheRun) {
   EXPECT_EQ(c.output.checkpoint_every_tstar, 0.0);
 }
 
+// time.t_star: the t* of a case without a turning swirl (a coupled case), refused beside the swirl's
+TEST(CaseErrors, TimeScaleOfACaseWithoutTheSwirl) {
+  expect_contains(error_of(ref_case({{16, "time: {dt: 1.0e-8, end_tstar: 100, t_star: 2.0e-4}"}})),
+                  {"ref.yaml:16:44:", "the swirl defines t* = sqrt(l*/a*) = 0.000199984 s", "at key 'time.t_star'",
+                   "remove time.t_star"});
+  expect_contains(error_of(ref_case({{15, "body_force: {type: none}"}, {16, "time: {dt: 1.0e-8, end_tstar: 100, t_star: 0}"}})),
+                  {"at key 'time.t_star'", "> 0"});
+  // with it, the ends and the outputs in t* are allowed: t* is the one given, the steps follow from it
+  const Case c = parse_case(ref_case({{15, "body_force: {type: none}"}, {16, "time: {dt: 1.0e-8, end_tstar: 150, t_star: 2.0e-4}"}}),
+                            "ref.yaml");
+  ASSERT_TRUE(c.time.t_star.has_value());
+  const slagdem::Derived d = slagdem::derive(c);
+  EXPECT_EQ(d.t_star, 2.0e-4);
+  EXPECT_EQ(d.a_star, 0.0);
+  EXPECT_EQ(d.total_steps, 3000000);  // 150 x 2e-4 s / 1e-8 s
+  EXPECT_GT(c.output.frame_every_tstar, 0.0);
+  expect_round_trip(c);
+}
+
 TEST(CaseErrors, FileInsertion) {
   expect_contains(error_of(ref_case({{14, "  insertion: {type: file}"}})),
                   {"ref.yaml:14:14: missing required key at key 'particles.insertion.path'", "particle CSV"});

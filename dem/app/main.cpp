@@ -50,14 +50,18 @@ int check(const std::string& path, const std::vector<std::string>& overrides) {
   slagdem::io::check_insertion_capacity(c);
   const slagdem::Derived d = slagdem::derive(c);
   std::cout << "# resolved case\n" << slagdem::io::write_case_yaml(c);
+  const std::string tstar_line =
+      d.a_star > 0.0 || !c.time.t_star
+          ? fmt::format("#   t* = sqrt(l*/a*)                  {:.6g} s   (l* = {:.4g} m, a* = (1+a) w^2 r' = {:.6g} m/s^2)\n",
+                        d.t_star, d.l_star, d.a_star)
+          : fmt::format("#   t* (time.t_star)                  {:.6g} s   (no turning swirl)\n", d.t_star);
+  std::cout << "# derived numbers\n" << tstar_line;
   std::cout << fmt::format(
-      "# derived numbers\n"
-      "#   t* = sqrt(l*/a*)                  {:.6g} s   (l* = {:.4g} m, a* = (1+a) w^2 r' = {:.6g} m/s^2)\n"
       "#   Rayleigh time                     {:.6g} s   (dt = {:.3g} s is {:.4f} of it; advised <= 0.2)\n"
       "#   Hertz contact time, wall, 1 m/s   {:.6g} s   ({:.1f} steps)\n"
       "#   particles per unit volume         {:.6g} 1/m^3\n"
       "#   steps to the end                  {}\n",
-      d.t_star, d.l_star, d.a_star, d.rayleigh_time, c.time.dt, d.dt_over_rayleigh, d.hertz_contact_time_wall_1ms,
+      d.rayleigh_time, c.time.dt, d.dt_over_rayleigh, d.hertz_contact_time_wall_1ms,
       d.hertz_contact_time_wall_1ms / c.time.dt, d.particles_per_m3, d.total_steps);
   if (c.particles.insertion.type == slagdem::InsertionType::file) {
     const slagdem::Particles p = slagdem::initial_particles(c);  // validates the particle file

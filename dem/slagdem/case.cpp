@@ -17,7 +17,7 @@ Derived derive(const Case& c) {
     const BodyForce& b = c.body_force;
     d.a_star = (1.0 + b.tangential_ratio) * b.omega * b.omega * b.cutoff_radius;
   }
-  d.t_star = d.a_star > 0.0 ? std::sqrt(d.l_star / d.a_star) : 0.0;
+  d.t_star = d.a_star > 0.0 ? std::sqrt(d.l_star / d.a_star) : c.time.t_star.value_or(0.0);
 
   const int ip = c.material_index(c.particles.material);
   const int iw = c.material_index(c.wall_material);

@@ -78,6 +78,8 @@ struct TimeSpec {
   std::optional<double> end_tstar;    // in units of t*
   std::optional<double> end_time;     // s
   std::optional<std::int64_t> steps;  // steps
+  // t* of a case without a turning swirl (a coupled case: the t* of the body-force case beside it)
+  std::optional<double> t_star;       // s
 };
 
 struct Output {

@@ -704,8 +704,24 @@ class BadDemInput(unittest.TestCase):
         self.assertIn("dem.yaml:", out)        # and the file position
 
     def test_body_force_in_coupled_case(self):
-        out = self.run_bad("bodyforce", self.edit_dem("body_force: {type: none}", "body_force: {type: swirl}"))
+        # the body-force case's lines (its swirl defines t*, so without the coupled case's time.t_star)
+        def edit(d):
+            self.edit_dem("body_force: {type: none}", "body_force: {type: swirl}")(d)
+            path = os.path.join(d, "dem.yaml")
+            with open(path) as f:
+                text = f.read()
+            new = re.sub(r", t_star: [0-9.e+-]+", "", text, count=1)
+            self.assertNotEqual(new, text)
+            with open(path, "w") as f:
+                f.write(new)
+        out = self.run_bad("bodyforce", edit)
         self.assertIn("has a swirl body force", out)
+
+    def test_time_scale_beside_a_body_force(self):
+        # with the coupled case's time.t_star left in: the case reader names the key
+        out = self.run_bad("bodyforce-tstar", self.edit_dem("body_force: {type: none}", "body_force: {type: swirl}"))
+        self.assertIn("at key 'time.t_star'", out)
+        self.assertIn("the swirl defines t*", out)
 
     def test_drag_interval_does_not_divide(self):
         out = self.run_bad("draginterval", lambda d: set_entry(d, "dragInterval", "7"))

@@ -12,11 +12,14 @@ variants are in VARIANTS below; cases/coupled/README.md explains them.
     tools/openfoam/make_coupled_cases.py --utheta 8 --out /tmp/c --regimes nsp-nsw --variants slice
 """
 import argparse
+import math
 import os
 import re
 import shutil
 import stat
 import sys
+
+import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -119,19 +122,29 @@ rm -rf constant/polyMesh dem log.* coupling.csv processor* system/decomposeParDi
 """
 
 
+def body_force_tstar(case):
+    """t* = sqrt(l*/a*) of a body-force case (l* = R_p, a* = (1 + a) w^2 r'), as slagdem derives it."""
+    with open(case) as f:
+        c = yaml.safe_load(f)
+    b = c["body_force"]
+    a_star = (1.0 + b["tangential_ratio"]) * b["omega"] * b["omega"] * b["cutoff_radius"]
+    return math.sqrt(c["particles"]["radius"] / a_star)
+
+
 def dem_yaml(regime, variant, steps):
     src = os.path.join(ROOT, "cases", "body-force", regime, "slice.yaml")
     with open(src) as f:
         text = f.read()
+    tstar = body_force_tstar(src)
     body = text.split("\nname:", 1)[1]
     body = "name:" + body
     body = re.sub(r"^name: .*$", f"name: {regime}-coupled-{variant}", body, count=1, flags=re.M)
     body = re.sub(r"^body_force: .*$", "body_force: {type: none}   # the swirling gas drives the particles",
                   body, count=1, flags=re.M)
-    body = re.sub(r"^time: .*$", f"time: {{dt: {DEM_DT:g}, steps: {steps}}}   # the gas run (endTime) decides",
-                  body, count=1, flags=re.M)
+    body = re.sub(r"^time: .*$", f"time: {{dt: {DEM_DT:g}, steps: {steps}, t_star: {tstar!r}}}   # the gas run (endTime) "
+                  "decides the end; t*: the body-force case's, for t/t* and the analyses", body, count=1, flags=re.M)
     body = re.sub(r"^output: .*$", "output: {energy_every: 1000, frame_every_tstar: 0, checkpoint_every_tstar: 0}"
-                  "   # no t* without a body force: frames at the start and end, checkpoints at the gas write times",
+                  "   # frames at the start and end, checkpoints at the gas write times",
                   body, count=1, flags=re.M)
     head = (f"# {regime.upper()} regime, coupled swirl flow ({variant}): the particles, materials, interactions\n"
             f"# and models of cases/body-force/{regime}/slice.yaml, without the body force.\n"

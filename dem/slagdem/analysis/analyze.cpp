@@ -388,7 +388,7 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
       t[i] = std::isfinite(r.energy.t_over_tstar[i]) ? r.energy.t_over_tstar[i] : r.energy.time[i] / r.t_star;
     r.eq = detect_equilibrium(t, r.energy.k, eo);
   } else {
-    r.eq.reason = r.energy.k.empty() ? "no energy.csv" : "no t* (the case has no swirl body force)";
+    r.eq.reason = r.energy.k.empty() ? "no energy.csv" : "no t* (the case has no swirl body force and no time.t_star)";
     if (!r.energy.k.empty()) r.eq.k_max = *std::max_element(r.energy.k.begin(), r.energy.k.end());
   }
   r.metrics = build_metrics(r);

@@ -215,6 +215,10 @@ constexpr Key table[] = {
            "needs t* > 0: a swirl with omega > 0"),
     number("time.end_time", at<&Case::time, &TimeSpec::end_time>, "s", non_negative, "the end of the run"),
     integer("time.steps", at<&Case::time, &TimeSpec::steps>, "steps", 0, "the end of the run in steps"),
+    number("time.t_star", at<&Case::time, &TimeSpec::t_star>, "s", positive,
+           "t* of a case without a turning swirl (a coupled case: the t* of the body-force case it stands "
+           "beside), for t/t*, end_tstar, the t*-intervals of the outputs and the analyses",
+           "only without the swirl's t*: body_force.type none, or omega 0"),
 
     section("output", "what the run writes and how often"),
     integer("output.energy_every", at<&Case::output, &Output::energy_every>, "steps", 1,

@@ -560,12 +560,19 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
     r.fail(bs.at("cutoff_radius"), bs.sub("cutoff_radius"),
            fmt::format("cutoff_radius {} is not inside the cylinder (radius {})", B.cutoff_radius, D.cylinder_radius),
            "must be > 0 and < domain.cylinder_radius");
-  // t* = sqrt(l*/a*) exists only with a swirl that turns (the study's Section 3)
-  const bool has_tstar = B.type == BodyForceType::swirl && B.omega > 0.0;
-  const std::string no_tstar = B.type == BodyForceType::none ? "body_force.type is none" : "body_force.omega is 0";
+  // t* = sqrt(l*/a*) exists only with a swirl that turns (the study's Section 3); without one, a case
+  // may give its t* (time.t_star)
+  const TimeSpec& T = c.time;
+  const bool swirl_tstar = B.type == BodyForceType::swirl && B.omega > 0.0;
+  if (T.t_star && swirl_tstar)
+    r.fail(ts.at("t_star"), "time.t_star",
+           fmt::format("the swirl defines t* = sqrt(l*/a*) = {:.6g} s", derive(c).t_star),
+           "remove time.t_star (it is for cases without a turning swirl: body_force.type none, or omega 0)");
+  const bool has_tstar = swirl_tstar || T.t_star.has_value();
+  const std::string no_tstar = (B.type == BodyForceType::none ? "body_force.type is none" : "body_force.omega is 0") +
+                               std::string(" and time.t_star is not given");
 
   // time: exactly one end
-  const TimeSpec& T = c.time;
   std::vector<std::string_view> given;
   for (auto k : end_keys)
     if (ts.find(k)) given.push_back(k);
@@ -574,8 +581,9 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
     r.fail(ts.at(given[1]), ts.sub(given[1]), fmt::format("both {} and {} given", given[0], given[1]), ends_allowed);
   if (T.end_tstar && !has_tstar)
     r.fail(ts.at("end_tstar"), "time.end_tstar", fmt::format("end_tstar needs t*, which the body force defines, but {}", no_tstar),
-           "use time.end_time (s) or time.steps instead");
-  const double tstar = has_tstar ? std::sqrt(R / ((1.0 + B.tangential_ratio) * B.omega * B.omega * B.cutoff_radius)) : 0.0;
+           "use time.end_time (s) or time.steps instead, or give time.t_star");
+  const double tstar = swirl_tstar ? std::sqrt(R / ((1.0 + B.tangential_ratio) * B.omega * B.omega * B.cutoff_radius))
+                                   : T.t_star.value_or(0.0);
   const double run_steps = T.end_time ? *T.end_time / T.dt : T.end_tstar ? *T.end_tstar * tstar / T.dt : 0.0;
   if (run_steps > 1e15)
     r.fail(ts.at(given[0]), ts.sub(given[0]), fmt::format("the run would take {:.3g} steps", run_steps),
@@ -588,7 +596,7 @@ Case read_tree(const Reader& r, const YAML::Node& root) {
     if (!has_tstar && !os.find(key)) *field = 0.0;
     if (*field > 0.0 && !has_tstar)
       r.fail(os.at(key), os.sub(key), fmt::format("{} needs t*, which the body force defines, but {}", key, no_tstar),
-             "use 0 (only at the end of the run)");
+             "use 0 (only at the end of the run), or give time.t_star");
   }
   return c;
 }

@@ -25,6 +25,6 @@ particles:
     radius: 0.005              # m, R_ins
     seed: 1
 body_force: {type: none}   # the swirling gas drives the particles
-time: {dt: 1e-08, steps: 9000000}   # the gas run (endTime) decides
-output: {energy_every: 1000, frame_every_tstar: 0, checkpoint_every_tstar: 0}   # no t* without a body force: frames at the start and end, checkpoints at the gas write times
+time: {dt: 1e-08, steps: 9000000, t_star: 0.00019998400191974404}   # the gas run (endTime) decides the end; t*: the body-force case's, for t/t* and the analyses
+output: {energy_every: 1000, frame_every_tstar: 0, checkpoint_every_tstar: 0}   # frames at the start and end, checkpoints at the gas write times
 neighbor: {skin: 5.0e-5, sort_every: 20}
