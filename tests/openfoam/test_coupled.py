@@ -774,13 +774,13 @@ class Calibration(unittest.TestCase):
         state = os.path.join(base, "state")
         common = ["--utheta", "6", "--regimes", "nsp-nsw", "--state", state]
         p = self.tool("run", *common, "--end-time", "2e-5", "--out", os.path.join(base, "A"))
-        self.assertIn("finished; state saved", p.stdout)
+        self.assertIn("finished at t = 2e-05 s; state saved", p.stdout)
         saved = os.path.join(state, "u6", "nsp-nsw")
         for f in ("2e-05/U.gz", "dem/checkpoints/step-000000002000.ckpt.gz", "dem/energy.csv.gz",
                   "dem/summary.json", "coupling.csv.gz"):
             self.assertTrue(os.path.isfile(os.path.join(saved, f)), f)
         p = self.tool("run", *common, "--end-time", "2e-5", "--out", os.path.join(base, "A"))
-        self.assertIn("finished, kept", p.stdout)
+        self.assertIn("finished at t = 2e-05 s, kept", p.stdout)
         # another machine: the state restored into a new folder, continued to 4e-5 s
         p = self.tool("run", *common, "--end-time", "4e-5", "--out", os.path.join(base, "B"))
         self.assertIn("restored from", p.stdout)
@@ -811,6 +811,19 @@ class Calibration(unittest.TestCase):
         p = self.tool("run", "--regimes", "nsp-nsw", "--out", os.path.join(base, "B"), check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("give --utheta", p.stdout)
+
+    def test_until_plateau(self):
+        """--until-plateau: on in chunks of t* (the coupled case's time.t_star) until the detector's
+        plateau or --max-tstar; here 0.3 t* is far too short for a plateau, so the run stops there."""
+        base = os.path.join(WORK, "calibration-plateau")
+        shutil.rmtree(base, ignore_errors=True)
+        p = self.tool("run", "--utheta", "6", "--regimes", "nsp-nsw", "--state", os.path.join(base, "state"),
+                      "--out", os.path.join(base, "A"), "--end-time", "2e-5", "--until-plateau",
+                      "--after-tstar", "0.05", "--chunk-tstar", "0.1", "--max-tstar", "0.3")
+        self.assertIn("at t = 2e-05 s: t/t* = 0.1, no plateau", p.stdout)
+        self.assertIn("on to t = 4e-05 s", p.stdout)
+        self.assertIn("at t = 6e-05 s: no plateau followed by 0.05 t* by t/t* = 0.3 (--max-tstar): done", p.stdout)
+        self.assertTrue(os.path.isdir(os.path.join(base, "state", "u6", "nsp-nsw", "6e-05")))
 
     def test_matching_utheta(self):
         sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))

@@ -11,7 +11,11 @@ of the regime's body-force slice run: the mean speed and its ratio to the body f
   tools/openfoam/calibrate_swirl.py report [--body-force DIR] [--markdown FILE] [--csv FILE]
 
 run     Points are OUT/u<U>/<regime>/ (default OUT: runs/calibration), N at a time (default 1; each
-        point is one process). Run it again to continue: a finished point is kept, a stopped one
+        point is one process). With --until-plateau a point goes on after --end-time in chunks of
+        --chunk-tstar t* (default 100) until `slagdem analyze`'s equilibrium detector finds a plateau
+        that began at least --after-tstar t* (default 100) before the end, or to --max-tstar (default
+        3000): the fully developed coupled runs (t* is the coupled case's time.t_star, the body-force
+        case's). Run it again to continue: a finished point is kept, a stopped one
         continues from its latest gas write time and the DEM checkpoint of that time, and a point
         that is not here but whose state was saved (STATE, default
         results/drag-vs-body-force/calibration/state/, e.g. on another machine) is restored first.
@@ -33,6 +37,7 @@ import concurrent.futures
 import csv
 import gzip
 import json
+import math
 import os
 import re
 import shutil
@@ -200,29 +205,70 @@ def run_point(u, regime, args):
         if os.path.isdir(state):
             restore_state(state, case)
             print(f"calibrate_swirl: {label(u)} {regime}: restored from {state}", flush=True)
-    set_end_time(case, args.end_time, times(case)[-1][0])
-    if finished(case):
-        print(f"calibrate_swirl: {label(u)} {regime}: finished, kept", flush=True)
-        save_state(case, state)
-        return None
-    with open(os.path.join(case, "log.blockMesh"), "w") as log:
-        if subprocess.run(["blockMesh"], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env).returncode != 0:
-            return f"{label(u)} {regime}: blockMesh failed (see {case}/log.blockMesh)"
-    start = times(case)[-1][1]
-    print(f"calibrate_swirl: {label(u)} {regime}: from t = {start} s to {args.end_time:g} s "
-          f"(log: {case}/log.slagdemFoam)", flush=True)
-    with open(os.path.join(case, "log.slagdemFoam"), "a") as log:
-        p = subprocess.Popen([args.solver], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env,
-                             start_new_session=True)
-        procs.append(p)
-        rc = p.wait()
-    save_state(case, state)
-    if stopping:
-        return f"{label(u)} {regime}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
-    if rc != 0 or not finished(case):
-        return f"{label(u)} {regime}: slagdemFoam failed (exit {rc}; see {case}/log.slagdemFoam)"
-    print(f"calibrate_swirl: {label(u)} {regime}: finished; state saved in {state}", flush=True)
-    return None
+    end = args.end_time
+    if args.until_plateau:  # (a point extended earlier goes on from where it got)
+        end = max(end, times(case)[-1][0])
+    while True:
+        set_end_time(case, end, times(case)[-1][0])
+        kept = finished(case)
+        if kept:
+            save_state(case, state)
+        else:
+            with open(os.path.join(case, "log.blockMesh"), "w") as log:
+                if subprocess.run(["blockMesh"], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env).returncode != 0:
+                    return f"{label(u)} {regime}: blockMesh failed (see {case}/log.blockMesh)"
+            start = times(case)[-1][1]
+            print(f"calibrate_swirl: {label(u)} {regime}: from t = {start} s to {end:g} s "
+                  f"(log: {case}/log.slagdemFoam)", flush=True)
+            with open(os.path.join(case, "log.slagdemFoam"), "a") as log:
+                p = subprocess.Popen([args.solver], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                     start_new_session=True)
+                procs.append(p)
+                rc = p.wait()
+            save_state(case, state)
+            if stopping:
+                return f"{label(u)} {regime}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
+            if rc != 0 or not finished(case):
+                return f"{label(u)} {regime}: slagdemFoam failed (exit {rc}; see {case}/log.slagdemFoam)"
+        if not args.until_plateau:
+            print(f"calibrate_swirl: {label(u)} {regime}: finished at t = {end:g} s"
+                  + (", kept" if kept else f"; state saved in {state}"), flush=True)
+            return None
+        verdict, next_end = plateau_verdict(case, args)
+        print(f"calibrate_swirl: {label(u)} {regime}: at t = {end:g} s: {verdict}", flush=True)
+        if next_end is None:
+            return None
+        end = next_end
+
+
+def plateau_verdict(case, args):
+    """(what the equilibrium detector says of the DEM run, the next end time in s or None when done):
+    done when a plateau began at least --after-tstar t* before the end, or the end reached --max-tstar."""
+    dem = os.path.join(case, "dem")
+    p = subprocess.run([args.slagdem, "analyze", dem, "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"calibrate_swirl: slagdem analyze {dem} failed:\n{p.stdout[-2000:]}")
+    with open(os.path.join(dem, "analysis", "analysis.json")) as f:
+        a = json.load(f)
+    t_star = a["run"]["t_star"]
+    if not t_star:
+        raise SystemExit(f"calibrate_swirl: {dem} has no t* (its case has no time.t_star): no plateau can be found")
+    t_end = times(case)[-1][0] / t_star
+    eq = a["equilibrium"]
+    if eq.get("reached") and t_end >= eq["t_eq_over_tstar"] + args.after_tstar - 1e-9:
+        return (f"a plateau from t/t* = {eq['t_eq_over_tstar']:.4g} (K* = {eq['mean_over_max']:.4g}), "
+                f"and {t_end - eq['t_eq_over_tstar']:.4g} t* after its start: done", None)
+    if t_end >= args.max_tstar - 1e-9:
+        return f"no plateau followed by {args.after_tstar:g} t* by t/t* = {t_end:.4g} (--max-tstar): done", None
+    gas_dt = make_coupled_cases.VARIANTS["slice"]["interval"] * make_coupled_cases.DEM_DT
+    want = min(t_end + args.chunk_tstar, args.max_tstar) * t_star
+    if eq.get("reached"):  # at least to the plateau's start + after
+        want = max(want, (eq["t_eq_over_tstar"] + args.after_tstar) * t_star)
+    nxt = math.ceil(want / gas_dt - 1e-9) * gas_dt
+    state = (f"a plateau from t/t* = {eq['t_eq_over_tstar']:.4g}" if eq.get("reached")
+             else f"no plateau ({eq.get('reason', '')})")
+    return f"t/t* = {t_end:.4g}, {state}: on to t = {nxt:.6g} s", nxt
 
 
 procs = []
@@ -230,6 +276,13 @@ procs = []
 
 def cmd_run(args):
     args.solver = solver()
+    if args.until_plateau:
+        args.slagdem = os.environ.get("SLAGDEM") or os.path.join(ROOT, "build", "dem", "slagdem")
+        if not os.access(args.slagdem, os.X_OK):
+            fail(f"no slagdem at {args.slagdem} (build it with tools/build.sh, or set SLAGDEM)")
+        for name in ("after_tstar", "chunk_tstar", "max_tstar"):
+            if not getattr(args, name) > 0:
+                fail(f"--{name.replace('_', '-')} must be > 0, got {getattr(args, name):g}")
     if args.end_time <= 0:
         fail(f"--end-time must be > 0 s, got {args.end_time:g}")
     for u in args.utheta:
@@ -371,6 +424,12 @@ def main(argv=None):
             s.add_argument("--end-time", type=float, default=make_coupled_cases.VARIANTS["slice"]["intervals"]
                            * make_coupled_cases.VARIANTS["slice"]["interval"] * make_coupled_cases.DEM_DT)
             s.add_argument("-j", "--jobs", type=int, default=1)
+            s.add_argument("--until-plateau", action="store_true",
+                           help="after --end-time, go on in chunks until the equilibrium detector finds a plateau "
+                                "followed by --after-tstar t*, or --max-tstar")
+            s.add_argument("--after-tstar", type=float, default=100.0)
+            s.add_argument("--chunk-tstar", type=float, default=100.0)
+            s.add_argument("--max-tstar", type=float, default=3000.0)
         else:
             s.add_argument("--body-force", default=os.path.join(ROOT, "runs", "body-force"))
             s.add_argument("--markdown", default=None)
