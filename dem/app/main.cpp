@@ -173,7 +173,13 @@ int slagdem_main(int argc, char** argv) {
   ana->add_option("dir", an_dir, "run folder")->required();
   auto* o_frame = ana->add_option("--frame", an_frame, "analyse the VTK frame nearest this step (default: final_state.csv)")
                       ->check(kNonNegativeInt);
-  ana->add_option("--tstar", an_tstar, "analyse the VTK frame nearest this t/t*")->excludes(o_frame)->check(kNonNegative);
+  auto* o_atstar = ana->add_option("--tstar", an_tstar, "analyse the VTK frame nearest this t/t*")->excludes(o_frame)->check(kNonNegative);
+  std::int64_t an_reached = -1;
+  ana->add_option("--wall-reached", an_reached,
+                  "analyse the VTK frame nearest the step at which this many particles had touched a wall")
+      ->excludes(o_frame)
+      ->excludes(o_atstar)
+      ->check(kPositiveInt);
   ana->add_option("--out", an_out, "output folder (default DIR/analysis)");
   ana->add_flag("--quiet,-q", an_quiet, "no summary");
   add_analysis_options(ana);
@@ -190,8 +196,14 @@ int slagdem_main(int argc, char** argv) {
   cmpc->add_flag("--reanalyze", cmp.reanalyze,
                  "analyse every run again (default: a run whose stored analysis is not of the state asked for, "
                  "or of an earlier state of the run)");
-  cmpc->add_option("--tstar", cmp_tstar, "compare every run at its VTK frame nearest this t/t* (default: each run's final state)")
+  auto* o_ctstar = cmpc->add_option("--tstar", cmp_tstar, "compare every run at its VTK frame nearest this t/t* (default: each run's final state)")
       ->check(kNonNegative);
+  std::int64_t cmp_reached = -1;
+  cmpc->add_option("--wall-reached", cmp_reached,
+                   "compare every run at its VTK frame nearest the step at which this many particles had touched a "
+                   "wall (runs matched by the particles that have reached the wall)")
+      ->excludes(o_ctstar)
+      ->check(kPositiveInt);
   cmpc->add_flag("--no-plots", no_plots, "write the report without figures");
   cmpc->add_flag("--quiet,-q", cmp.quiet, "no progress messages");
   add_analysis_options(cmpc);
@@ -255,6 +267,7 @@ int slagdem_main(int argc, char** argv) {
       slagdem::analysis::FrameChoice f;
       if (an_frame >= 0) f = {slagdem::analysis::FrameChoice::Kind::step, static_cast<double>(an_frame)};
       if (an_tstar >= 0) f = {slagdem::analysis::FrameChoice::Kind::tstar, an_tstar};
+      if (an_reached >= 1) f = {slagdem::analysis::FrameChoice::Kind::wall_reached, static_cast<double>(an_reached)};
       return slagdem::analysis::analyze_command(an_dir, f, an_opts, eq_opts, an_out, an_quiet);
     }
     if (*swc) {
@@ -266,6 +279,8 @@ int slagdem_main(int argc, char** argv) {
     if (*cmpc) {
       cmp.plots = !no_plots;
       if (cmp_tstar >= 0.0) cmp.frame = {slagdem::analysis::FrameChoice::Kind::tstar, cmp_tstar};
+      if (cmp_reached >= 1)
+        cmp.frame = {slagdem::analysis::FrameChoice::Kind::wall_reached, static_cast<double>(cmp_reached)};
       cmp.analysis = an_opts;
       cmp.equilibrium = eq_opts;
       return slagdem::analysis::compare_command(cmp_dirs, cmp);

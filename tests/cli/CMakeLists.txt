@@ -1,6 +1,7 @@
 # Tests of the slagdem command (Python unittest driving the built binary).
 foreach(group BadInput Check SliceRuns Restart
-        ExactRestart.test_nsp_nsw ExactRestart.test_nsp_sw ExactRestart.test_sp_nsw ExactRestart.test_sp_sw CrashSafety PhysicalFaults StepLimit)
+        ExactRestart.test_nsp_nsw ExactRestart.test_nsp_sw ExactRestart.test_sp_nsw ExactRestart.test_sp_sw CrashSafety PhysicalFaults StepLimit
+        Matching)
   string(REPLACE ".test_" "_" name ${group})
   add_test(NAME cli_${name}
            COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_cli.${group}

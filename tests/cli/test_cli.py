@@ -540,6 +540,62 @@ class PhysicalFaults(unittest.TestCase):
         self.assertFalse(os.path.exists(out), "a run folder was written for a refused time step")
 
 
+class Matching(unittest.TestCase):
+    """time.t_star (the t* of a case without a turning swirl, as the coupled cases give it) and
+    `analyze --wall-reached N` (the state at which N particles had reached the wall)."""
+
+    def test_time_scale_without_the_swirl(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-tstar-")
+        try:
+            d = os.path.join(tmp, "r")
+            slagdem("run", case_path("nsp-nsw"), "--out", d, "--quiet", "--set", "time.steps=20", "--set",
+                    "particles.count=50", "--set", "body_force.type=none", "--set", "time.t_star=2e-4",
+                    "--set", "output={energy_every: 10, frame_every_tstar: 0, checkpoint_every_tstar: 0}", check=True)
+            head, rows = read_csv(os.path.join(d, "energy.csv"))
+            self.assertEqual(head[:4], ENERGY_COLUMNS)
+            self.assertAlmostEqual(float(rows[-1][2]), 20 * 1e-8 / 2e-4, delta=1e-15)
+            r = slagdem("analyze", d, "--quiet", check=True)
+            with open(os.path.join(d, "analysis", "analysis.json")) as f:
+                a = json.load(f)
+            self.assertEqual(a["run"]["t_star"], 2e-4)
+            self.assertNotIn("no t*", a["equilibrium"]["reason"])
+            r = slagdem("run", case_path("nsp-nsw"), "--out", os.path.join(tmp, "bad"), "--set", "time.t_star=2e-4")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("at key 'time.t_star'", r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(tmp, "bad")))
+        finally:
+            shutil.rmtree(tmp)
+
+    def test_wall_reached(self):
+        tmp = tempfile.mkdtemp(prefix="slagdem-reached-")
+        try:
+            start = os.path.join(tmp, "start.csv")
+            write_wall_state(start)
+            run = os.path.join(tmp, "run")
+            slagdem("run", file_start_case(tmp), "--out", run, "--quiet", "--set", "time.steps=1000", "--set",
+                    "output={energy_every: 100, frame_every_tstar: 0.0025, checkpoint_every_tstar: 0}", check=True)
+            _head, rows = read_csv(os.path.join(run, "wall_impacts.csv"))
+            steps = sorted(int(r[1]) for r in rows)
+            self.assertGreater(len(steps), 100)
+            frames = sorted(int(f[6:-4]) for f in os.listdir(os.path.join(run, "particles")) if f.endswith(".vtp"))
+            for n in (1, 50, len(steps)):
+                out = os.path.join(tmp, f"a{n}")
+                slagdem("analyze", run, "--wall-reached", str(n), "--out", out, "--quiet", check=True)
+                with open(os.path.join(out, "analysis.json")) as f:
+                    frame = json.load(f)["frame"]
+                want = min(frames, key=lambda s: (abs(s - steps[n - 1]), s))
+                self.assertEqual(frame["step"], want, f"--wall-reached {n}: particle {n} at step {steps[n - 1]}")
+                self.assertEqual(frame["kind"], "frame (--wall-reached)")
+            r = slagdem("analyze", run, "--wall-reached", str(len(steps) + 1), "--out", os.path.join(tmp, "x"))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn(f"only {len(steps)} particles have reached the wall", r.stderr)
+            r = slagdem("compare", run, run, "--labels", "a", "b", "--wall-reached", "50", "--out",
+                        os.path.join(tmp, "cmp"), "--no-plots", "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+        finally:
+            shutil.rmtree(tmp)
+
+
 def first_difference(a, b):
     """The first line where two texts differ, for a readable failure message."""
     la, lb = a.splitlines(), b.splitlines()

@@ -111,6 +111,7 @@ std::string frame_kind_name(const FrameChoice& f) {
   switch (f.kind) {
     case FrameChoice::Kind::step: return "frame (--frame)";
     case FrameChoice::Kind::tstar: return "frame (--tstar)";
+    case FrameChoice::Kind::wall_reached: return "frame (--wall-reached)";
     default: return "final_state";
   }
 }
@@ -347,6 +348,23 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
 
   const fs::path fsp = dir / "final_state.csv";
   FrameChoice use = frame;
+  if (frame.kind == FrameChoice::Kind::wall_reached) {
+    // the step of the value-th first wall touch (wall_impacts.csv holds each particle's first, in step order)
+    const std::vector<Impact> first = read_impacts((dir / "wall_impacts.csv").string());
+    const double n = frame.value;
+    if (!(n >= 1.0) || n != std::floor(n))
+      throw InputError(fmt::format("--wall-reached {}: expected a whole number of particles >= 1", n));
+    if (static_cast<double>(first.size()) < n)
+      throw InputError(fmt::format("{}: only {} particles have reached the wall in this run, not {} (--wall-reached)",
+                                   dir_s, first.size(), n));
+    std::vector<std::int64_t> steps;
+    steps.reserve(first.size());
+    for (const Impact& m : first) steps.push_back(m.step);
+    std::sort(steps.begin(), steps.end());
+    use = FrameChoice{FrameChoice::Kind::step, static_cast<double>(steps[static_cast<std::size_t>(n) - 1])};
+    r.note = fmt::format("particle {:.0f} reached the wall at step {}: analysed the frame nearest it", n,
+                         static_cast<std::int64_t>(use.value));
+  }
   if (frame.kind == FrameChoice::Kind::final_state && !fs::is_regular_file(fsp)) {
     // a stopped run (signal, physical fault): its newest frame is the latest state there is
     const std::vector<FrameRef> frames = list_frames(dir_s, r.dt);

@@ -15,9 +15,11 @@
 namespace slagdem::analysis {
 
 struct FrameChoice {
-  enum class Kind { final_state, step, tstar };
+  // wall_reached: the frame nearest the step at which the value-th particle first touched a wall
+  // (runs matched by how many particles have reached the wall, whatever drives them)
+  enum class Kind { final_state, step, tstar, wall_reached };
   Kind kind = Kind::final_state;
-  double value = 0.0;  // step (Kind::step) or t/t* (Kind::tstar)
+  double value = 0.0;  // step (Kind::step), t/t* (Kind::tstar) or a number of particles (Kind::wall_reached)
 };
 
 // One scalar of the comparison table (metrics.csv, analysis.json "metrics").
