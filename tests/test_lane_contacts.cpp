@@ -6,14 +6,17 @@
 // bit, and sliding and sticking contacts, odd and even contact counts must all have occurred.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cfenv>
 #include <cstdio>
 #include <random>
 #include <string>
+#include <string_view>
 #include <tuple>
 
 #include "slagdem/contact/lane_math.hpp"
 #include "slagdem/contact/model.hpp"
+#include "slagdem/contact/registry.hpp"
 #include "slagdem/system.hpp"
 #include "test_support.hpp"
 
@@ -39,6 +42,11 @@ Case two_material_case(const std::string& tangential, const std::string& rolling
   c.body_force.tangential_ratio = 2.29;
   c.body_force.cutoff_radius = 0.001;
   return c;
+}
+
+template <std::size_t N>
+std::vector<std::string> names_of(const std::array<std::string_view, N>& a) {
+  return std::vector<std::string>(a.begin(), a.end());
 }
 
 class LaneContacts : public ::testing::TestWithParam<std::tuple<std::string, std::string, std::string>> {};
@@ -102,9 +110,9 @@ TEST_P(LaneContacts, SameStateAsOneContactAtATime) {
 
 INSTANTIATE_TEST_SUITE_P(
     Models, LaneContacts,
-    ::testing::Combine(::testing::Values("history", "history_liggghts"),
-                       ::testing::Values("none", "cdt", "epsd2", "cdt_noreverse"),
-                       ::testing::Values("none", "sjkr", "paper_eq9")),
+    ::testing::Combine(::testing::ValuesIn(names_of(contact::tangential_models)),
+                       ::testing::ValuesIn(names_of(contact::rolling_models)),
+                       ::testing::ValuesIn(names_of(contact::cohesion_models))),  // (every model of the registry)
     [](const auto& info) {
       return std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" + std::get<2>(info.param);
     });
@@ -211,11 +219,12 @@ TEST(LaneModels, EachLaneIsTheOneContactFormula) {
   struct Untrap {
     ~Untrap() { fedisableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW); }
   } untrap;
-  for (const char* t : {"history", "history_liggghts"})
-    for (const char* r : {"none", "cdt", "epsd2", "cdt_noreverse"})
-      for (const char* co : {"none", "sjkr", "paper_eq9"}) {
+  for (const std::string_view no : contact::normal_models)
+  for (const std::string_view t : contact::tangential_models)
+    for (const std::string_view r : contact::rolling_models)
+      for (const std::string_view co : contact::cohesion_models) {  // (every model of the registry)
         Models names;
-        names.normal = "hertz";
+        names.normal = no;
         names.tangential = t;
         names.rolling = r;
         names.cohesion = co;
