@@ -106,10 +106,20 @@ def same_time(a, b):
     return abs(a - b) <= 1e-9 * max(1.0, abs(b))
 
 
+def shortened(case):
+    """Whether SLAGDEM_MAX_STEPS is set and ended the point's DEM run early (README: Trying a command
+    in seconds): such a point counts as finished only while the variable is set."""
+    path = os.path.join(case, "dem", "summary.json")
+    if not os.environ.get("SLAGDEM_MAX_STEPS") or not os.path.isfile(path):
+        return False
+    with open(path) as f:
+        return "shortened_by_max_steps" in json.load(f)
+
+
 def finished(case):
     t = times(case)
     return (os.path.isfile(os.path.join(case, "dem", "summary.json")) and bool(t)
-            and same_time(t[-1][0], end_time(case)))
+            and (same_time(t[-1][0], end_time(case)) or shortened(case)))
 
 
 def checkpoint_at(case, time_name):
@@ -230,6 +240,10 @@ def run_point(u, regime, args):
                 return f"{label(u)} {regime}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
             if rc != 0 or not finished(case):
                 return f"{label(u)} {regime}: slagdemFoam failed (exit {rc}; see {case}/log.slagdemFoam)"
+        if shortened(case):
+            print(f"calibrate_swirl: {label(u)} {regime}: ended at t = {times(case)[-1][1]} s by SLAGDEM_MAX_STEPS "
+                  f"(counted as finished while it is set)", flush=True)
+            return None
         if not args.until_plateau:
             print(f"calibrate_swirl: {label(u)} {regime}: finished at t = {end:g} s"
                   + (", kept" if kept else f"; state saved in {state}"), flush=True)
@@ -321,6 +335,9 @@ def impacts_of(case, state):
                 with opener(path, "rt") as f:
                     rows = list(csv.DictReader(f))
                 done = os.path.isfile(os.path.join(d, "summary.json"))
+                if done:  # (a run ended early by SLAGDEM_MAX_STEPS is not a whole run)
+                    with open(os.path.join(d, "summary.json")) as f:
+                        done = "shortened_by_max_steps" not in json.load(f)
                 return ([float(r["time"]) for r in rows], [float(r["speed"]) for r in rows],
                         [float(r["angle_deg"]) for r in rows], done)
     return None
@@ -378,7 +395,7 @@ def cmd_report(args):
             if done:
                 pts.append((u, sm))
             table.append(
-                f"| {u:g} | {'whole run' if done else 'unfinished, to t = ' + fmt(max(t) if t else 0) + ' s'} | "
+                f"| {u:g} | {'whole run' if done else 'not a whole run yet'} | "
                 f"{sm['impacts']} | {fmt(sm['first_impact_s'] * 1e3)} | {fmt(sm['speed_mean'])} / {fmt(sm['speed_std'])} | "
                 f"{' / '.join(fmt(x) for x in sm['speed_q'])} | {fmt(ratio)} ({'yes' if within and done else 'no'}) | "
                 f"{fmt(sm['angle_mean'])} / {fmt(sm['angle_std'])}; {' / '.join(fmt(x) for x in sm['angle_q'])} |")
@@ -388,7 +405,8 @@ def cmd_report(args):
                          "within": int(within and done), "angle_mean": sm["angle_mean"], "angle_std": sm["angle_std"]})
         match = matching_utheta(pts, bf["speed_mean"])
         lines += [f"## {regime.upper()}", "",
-                  f"Body force ({bf_dir}, to t = {fmt(max(bt))} s): {bf['impacts']} impacts, speed mean / std "
+                  f"Body force ({bf_dir}, first impacts up to t = {fmt(max(bt)) if bt else '–'} s): "
+                  f"{bf['impacts']} impacts, speed mean / std "
                   f"{fmt(bf['speed_mean'])} / {fmt(bf['speed_std'])} m/s (quantiles 10/25/50/75/90 %: "
                   f"{' / '.join(fmt(x) for x in bf['speed_q'])}), angle mean / std {fmt(bf['angle_mean'])} / "
                   f"{fmt(bf['angle_std'])}°.", "",
