@@ -146,7 +146,9 @@ TEST(CaseKeys, TheResolvedCaseWritesEveryKey) {
   const YAML::Node root = YAML::Load(slagdem::io::write_case_yaml(slagdem::io::parse_case(kCase, "keys.yaml")));
   for (const Key& k : slagdem::io::case_keys()) {
     SCOPED_TRACE(std::string(k.path));
-    if (k.path == "particles.insertion.path" || k.path == "time.end_tstar" || k.path == "time.end_time") continue;  // none
+    if (k.path == "particles.insertion.path" || k.path == "time.end_tstar" || k.path == "time.end_time" ||
+        k.path == "time.t_star")
+      continue;  // none in this case (time.t_star: its swirl defines t*)
     std::vector<YAML::Node> at{root};
     std::string_view rest = k.path;
     while (!rest.empty()) {
