@@ -763,7 +763,21 @@ class Calibration(unittest.TestCase):
     TOOL = os.path.join(SOURCE, "tools", "openfoam", "calibrate_swirl.py")
 
     def tool(self, *args, check=True):
-        return run([sys.executable, self.TOOL, *args], WORK, check=check)
+        # the solver's path relative to where the tool runs (as the README writes build/solver/slagdemFoam)
+        os.makedirs(WORK, exist_ok=True)
+        env_foam = os.environ.get("SLAGDEM_FOAM")
+        os.environ["SLAGDEM_FOAM"] = os.path.relpath(FOAM, WORK) if os.path.isabs(FOAM) else FOAM
+        try:
+            p = subprocess.run([sys.executable, self.TOOL, *args], cwd=WORK, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+        finally:
+            if env_foam is None:
+                os.environ.pop("SLAGDEM_FOAM", None)
+            else:
+                os.environ["SLAGDEM_FOAM"] = env_foam
+        if check and p.returncode != 0:
+            raise AssertionError(f"calibrate_swirl.py {' '.join(args)} failed (exit {p.returncode}):\n" + p.stdout[-3000:])
+        return p
 
     def point(self, out):
         return os.path.join(WORK, "calibration", out, "u6", "nsp-nsw", "slice")

@@ -196,7 +196,7 @@ def solver():
     s = os.environ.get("SLAGDEM_FOAM") or os.path.join(ROOT, "build", "solver", "slagdemFoam")
     if not (os.path.isfile(s) and os.access(s, os.X_OK)):
         fail(f"no slagdemFoam at {s} (build it with tools/build.sh, or set SLAGDEM_FOAM)")
-    return s
+    return os.path.abspath(s)  # (the solver runs in the case folder)
 
 
 def run_point(u, regime, args):
@@ -291,7 +291,7 @@ procs = []
 def cmd_run(args):
     args.solver = solver()
     if args.until_plateau:
-        args.slagdem = os.environ.get("SLAGDEM") or os.path.join(ROOT, "build", "dem", "slagdem")
+        args.slagdem = os.path.abspath(os.environ.get("SLAGDEM") or os.path.join(ROOT, "build", "dem", "slagdem"))
         if not os.access(args.slagdem, os.X_OK):
             fail(f"no slagdem at {args.slagdem} (build it with tools/build.sh, or set SLAGDEM)")
         for name in ("after_tstar", "chunk_tstar", "max_tstar"):
