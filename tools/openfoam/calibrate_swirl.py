@@ -28,7 +28,8 @@ report  From the points here or, where not here, their saved states: per regime 
         std / quantiles), the mean speed over the body force's (within 10 %: yes / no), and the
         <u_theta> at which the mean speed would equal the body force's (linear between the two
         bracketing points; none if no two bracket it). The body force: DIR/<regime>-slice (default
-        runs/body-force, the main job's runs), its wall_impacts.csv over its whole run.
+        runs/body-force, the main job's runs), its wall_impacts.csv over its whole run, or up to
+        --body-force-until T s (a run that went further than the shipped case's t/t* = 100 = 0.02 s).
 
 The solver is $SLAGDEM_FOAM, else build/solver/slagdemFoam. Errors in the arguments exit with 2.
 """
@@ -379,7 +380,7 @@ def cmd_report(args):
         if not os.path.isfile(os.path.join(bf_dir, "wall_impacts.csv")):
             lines += [f"## {regime.upper()}", "", f"No body-force run at {bf_dir} (run tools/main_job.sh).", ""]
             continue
-        bt, bs, ba = impact_distributions.read(bf_dir, None)
+        bt, bs, ba = impact_distributions.read(bf_dir, args.body_force_until)
         bf = summary(bt, bs, ba)
         pts = []
         table = []
@@ -450,6 +451,9 @@ def main(argv=None):
             s.add_argument("--max-tstar", type=float, default=3000.0)
         else:
             s.add_argument("--body-force", default=os.path.join(ROOT, "runs", "body-force"))
+            s.add_argument("--body-force-until", type=float, default=None,
+                           help="the body force's impacts up to this time [s] only (e.g. 0.02, the shipped case's "
+                                "end, for runs that went further)")
             s.add_argument("--markdown", default=None)
             s.add_argument("--csv", default=None)
     args = ap.parse_args(argv)
