@@ -284,6 +284,19 @@ zip: [[case, e_w]]
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("s=1_a=2.29: a copy of the run seed=1_a=2.29 of another sweep, not recorded", r.stdout)
         self.assertEqual(os.listdir(os.path.join(self.tmp, "state4")), [])
+        # one continued beyond that run's end is its own run (that run's record has no checkpoint to
+        # continue it from on another machine): recorded
+        longer = self.write(SMALL.replace("time.end_tstar: 3,", "time.end_tstar: 3.5,")
+                            .replace("{key: particles.insertion.seed, values: [1, 2]}",
+                                     "{key: particles.insertion.seed, name: s, values: [1]}")
+                            .replace("values: [2.29, 5.6]", "values: [2.29]"), "longer.yaml")
+        r = run("sweep", longer, "--out", os.path.join(self.tmp, "fifth"), "--no-plots", "--reuse", first)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("starts as", r.stdout)
+        r = subprocess.run(["bash", state_sh, "save", os.path.join(self.tmp, "fifth"), os.path.join(self.tmp, "state5"),
+                            "--record"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("s=1_a=2.29: finished, its record", r.stdout)
         # a finished point's record is rewritten only when the point changed
         before = digest(state)
         r = subprocess.run(["bash", state_sh, "save", first, state, "--record"], capture_output=True, text=True)

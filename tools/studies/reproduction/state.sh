@@ -17,7 +17,9 @@
 # sweep keeps it as finished with that analysis, which stays current while the run and the analysis
 # options are as they were (a reading study's points, 150 of them, whose runs end at t/t* = 150). A
 # point that is a run of another sweep adopted by --reuse (its case.resolved.yaml names that run) is
-# not recorded: it is copied in again from that sweep (run.sh restores seed_spread's records first).
+# not recorded: it is copied in again from that sweep (run.sh restores seed_spread's records first);
+# unless it went on beyond that run's end (another number of steps than that run's record), which the
+# record, holding no checkpoint, cannot give again.
 set -euo pipefail
 usage() { echo "usage: $0 save SWEEP_DIR STATE_DIR [--lean|--record] | restore STATE_DIR SWEEP_DIR" >&2; exit 2; }
 [ $# -eq 3 ] || { [ $# -eq 4 ] && [ "$1" = save ] && { [ "$4" = --lean ] || [ "$4" = --record ]; }; } || usage
@@ -39,9 +41,19 @@ except Exception:
       # twice, the sweep copies it in again from that sweep's own record
       run_name=$(sed -n 's/^name: *"\{0,1\}\([^"]*\)"\{0,1\} *$/\1/p' "$p/case.resolved.yaml" | head -1)
       if [ "$lean" = --record ] && [ -n "$run_name" ] && [ "$run_name" != "$name" ]; then
-        rm -rf "${to:?}/$name"
-        echo "state: $name: a copy of the run $run_name of another sweep, not recorded"
-        continue
+        # (a copy continued beyond that run's end, e.g. to an end in s rather than in t*, is its own
+        # run: recorded, since the other sweep's record has no checkpoint to continue it from)
+        same=0
+        for src in "$(dirname "$to")"/*/"$run_name"/summary.json; do
+          [ -f "$src" ] && /usr/bin/python3 -c 'import json,sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+sys.exit(0 if a.get("steps") == b.get("steps") else 1)' "$src" "$p/summary.json" && same=1
+        done
+        if [ $same -eq 1 ]; then
+          rm -rf "${to:?}/$name"
+          echo "state: $name: a copy of the run $run_name of another sweep, not recorded"
+          continue
+        fi
       fi
       if [ "$lean" = --record ] && [ "$status" = finished ] && [ -f "$p/summary.json" ] &&
          [ -f "$p/analysis/analysis.json" ] && [ -f "$p/analysis/metrics.csv" ]; then
