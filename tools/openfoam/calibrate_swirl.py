@@ -117,6 +117,15 @@ def shortened(case):
         return "shortened_by_max_steps" in json.load(f)
 
 
+def whole_run(case):
+    """Finished, and not by SLAGDEM_MAX_STEPS (summary.json says shortened_by_max_steps)."""
+    path = os.path.join(case, "dem", "summary.json")
+    if not finished(case) or not os.path.isfile(path):
+        return False
+    with open(path) as f:
+        return "shortened_by_max_steps" not in json.load(f)
+
+
 def finished(case):
     t = times(case)
     return (os.path.isfile(os.path.join(case, "dem", "summary.json")) and bool(t)
@@ -164,6 +173,9 @@ def save_state(case, state):
                 shutil.copy2(src, os.path.join(tmp, "dem", name))
     if os.path.isfile(os.path.join(case, "coupling.csv")):
         gz(os.path.join(case, "coupling.csv"), os.path.join(tmp, "coupling.csv.gz"))
+    with open(os.path.join(tmp, "status.json"), "w") as f:  # (what the report reads of a point not here)
+        json.dump({"whole_run": whole_run(case), "end_time": end_time(case), "latest_time": times(case)[-1][0]}, f)
+        f.write("\n")
     t = [n for tt, n in times(case) if tt > 0]
     ck = checkpoint_at(case, t[-1]) if t else None
     if t and ck:  # (also for a finished point: it can be continued to a later end)
@@ -328,17 +340,22 @@ def cmd_run(args):
 
 def impacts_of(case, state):
     """(times, speeds, angles) of the point's first wall impacts, from its run or its saved state."""
-    for d in (os.path.join(case, "dem"), os.path.join(state, "dem")):
+    for top in (case, state):
+        d = os.path.join(top, "dem")
         for name in ("wall_impacts.csv", "wall_impacts.csv.gz"):
             path = os.path.join(d, name)
             if os.path.isfile(path):
                 opener = gzip.open if name.endswith(".gz") else open
                 with opener(path, "rt") as f:
                     rows = list(csv.DictReader(f))
-                done = os.path.isfile(os.path.join(d, "summary.json"))
-                if done:  # (a run ended early by SLAGDEM_MAX_STEPS is not a whole run)
-                    with open(os.path.join(d, "summary.json")) as f:
-                        done = "shortened_by_max_steps" not in json.load(f)
+                if top == case:
+                    done = os.path.isfile(os.path.join(case, "system", "controlDict")) and whole_run(case)
+                else:
+                    try:
+                        with open(os.path.join(state, "status.json")) as f:
+                            done = bool(json.load(f).get("whole_run"))
+                    except OSError:
+                        done = False
                 return ([float(r["time"]) for r in rows], [float(r["speed"]) for r in rows],
                         [float(r["angle_deg"]) for r in rows], done)
     return None
