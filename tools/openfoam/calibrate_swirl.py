@@ -423,7 +423,8 @@ def cmd_report(args):
                          "within": int(within and done), "angle_mean": sm["angle_mean"], "angle_std": sm["angle_std"]})
         match = matching_utheta(pts, bf["speed_mean"])
         lines += [f"## {regime.upper()}", "",
-                  f"Body force ({bf_dir}, first impacts up to t = {fmt(max(bt)) if bt else '–'} s): "
+                  f"Body force ({os.path.relpath(bf_dir, ROOT) if bf_dir.startswith(ROOT + os.sep) else bf_dir}, "
+                  f"first impacts up to t = {fmt(max(bt)) if bt else '–'} s): "
                   f"{bf['impacts']} impacts, speed mean / std "
                   f"{fmt(bf['speed_mean'])} / {fmt(bf['speed_std'])} m/s (quantiles 10/25/50/75/90 %: "
                   f"{' / '.join(fmt(x) for x in bf['speed_q'])}), angle mean / std {fmt(bf['angle_mean'])} / "
