@@ -162,6 +162,13 @@ class ForceEngineImpl final : public ForceEngine {
     }
   }
 
+  // The overlap guard of pair (i, j): a fault when delta exceeds the limit's share of the smaller radius.
+  static void pair_overlap_check(const System& s, const Particles& p, std::uint32_t i, std::uint32_t j, double delta,
+                                 double overlap_limit) {
+    const double r = std::min(p.radius[i], p.radius[j]);
+    if (delta > overlap_limit * r) overlap_fault(s, i, p.id[j], delta, r);
+  }
+
   // Pair (i, j) at d = x_i - x_j (z wrapped), |d|^2 = r2 < rsum^2, rsum = r_i + r_j.
   static Contact pair_contact(const System& s, const Particles& p, std::uint32_t i, std::uint32_t j, const Vec3& d,
                               double r2, double rsum, double overlap_limit) {
@@ -171,7 +178,7 @@ class ForceEngineImpl final : public ForceEngine {
     c.delta = rsum - c.dist;
     c.ri = p.radius[i];
     c.rj = p.radius[j];
-    if (c.delta > overlap_limit * std::min(c.ri, c.rj)) overlap_fault(s, i, p.id[j], c.delta, std::min(c.ri, c.rj));
+    pair_overlap_check(s, p, i, j, c.delta, overlap_limit);
     c.reff = c.ri * c.rj / rsum;
     c.meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     c.cri = c.ri - 0.5 * c.delta;
@@ -222,6 +229,7 @@ class ForceEngineImpl final : public ForceEngine {
     touching_.clear();
     for (std::uint32_t m = 0; m < count; ++m) {
       const std::uint32_t k = pair(m);
+      // (pair_loop's lines: kept inline in both loops, a shared helper returning them cost 3 % here)
       const std::uint32_t i = heads[k];
       const std::uint32_t j = partners[k];
       Vec3 d = p.x[i] - p.x[j];
@@ -267,10 +275,7 @@ class ForceEngineImpl final : public ForceEngine {
       p.torque[t.j] += torque_j;
       loaded[t.j] = 1;
     };
-    auto check = [&](const Touching& t, double delta) {
-      const double r = std::min(p.radius[t.i], p.radius[t.j]);
-      if (delta > overlap_limit * r) overlap_fault(s, t.i, p.id[t.j], delta, r);
-    };
+    auto check = [&](const Touching& t, double delta) { pair_overlap_check(s, p, t.i, t.j, delta, overlap_limit); };
     const std::size_t n = touching_.size();
     std::size_t b = 0;
     for (; b + 1 < n; b += 2) {
@@ -397,28 +402,13 @@ class ForceEngineImpl final : public ForceEngine {
   void wall_loop_lanes(System& s, Particles& p, ContactCounts& cc) {
     using contact::lanes2::D2;
     using contact::lanes2::V3;
-    const Geometry& g = s.geometry();
     const int wm = s.wall_material_index();
     const contact::PairTable& table = s.pairs();
     std::uint8_t* const loaded = s.loaded_forces(p.size());
     wall_touching_.clear();
-    auto touch = [&](std::uint32_t i, int wall, const Vec3& n, double dist) {
+    for_each_wall_candidate(s, p, [&](std::uint32_t i, int wall, const Vec3& n, double dist) {
       if (wall_touches(s, p, i, wall, n, dist, cc)) wall_touching_.push_back({i, wall, &table(p.material[i], wm), dist, n});
-    };
-    const double R = g.cylinder_radius;
-    for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
-      const Vec3& x = p.x[i];
-      const double rho2 = x.x() * x.x() + x.y() * x.y();
-      const double ri = p.radius[i];
-      if (ri < R && rho2 < (R - ri) * (R - ri) * (1.0 - 1e-12)) {  // (wall_loop)
-        if (p.wall_slot_of(i, kCylinder) != kNoWallSlot) p.wall_release(i, kCylinder);
-        continue;
-      }
-      const double rho = std::sqrt(rho2);
-      touch(i, kCylinder, rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0), R - rho);
-    }
-    for (const std::uint32_t i : s.wall_candidates(kZMin)) touch(i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min);
-    for (const std::uint32_t i : s.wall_candidates(kZMax)) touch(i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z());
+    });
 
     const double dt = s.dt();
     auto add = [&](std::uint32_t i, const Vec3& f, const Vec3& torque) {
@@ -467,13 +457,22 @@ class ForceEngineImpl final : public ForceEngine {
 #if defined(SLAGDEM_HAVE_LANES)
     if (s.lane_contacts()) return wall_loop_lanes(s, p, cc);
 #endif
-    const Geometry& g = s.geometry();
     const int wm = s.wall_material_index();
     const contact::PairTable& table = s.pairs();
     std::uint8_t* const loaded = s.loaded_forces(p.size());
-    // A candidate with rho^2 below (R - r)^2 (1 - 1e-12) is clear of the wall (R - rho exceeds r
-    // by about 1e-12 R, far more than the rounding of rho and of R - rho): it takes the branch of
-    // wall_contact that it would take with rho computed, without the square root.
+    for_each_wall_candidate(s, p, [&](std::uint32_t i, int wall, const Vec3& n, double dist) {
+      wall_contact(s, p, i, wall, n, dist, table(p.material[i], wm), cc, loaded);
+    });
+  }
+
+  // visit(i, wall, n, dist) for each wall candidate: n the wall's normal into particle i, dist its
+  // centre's distance to the wall; cylinder, then z_min, then z_max. A cylinder candidate with rho^2
+  // below (R - r)^2 (1 - 1e-12) is clear of the wall (R - rho exceeds r by about 1e-12 R, far more
+  // than the rounding of rho and of R - rho): its slot is given back here, as wall_touches would with
+  // rho computed, without the square root, and it is not visited.
+  template <class Visit>
+  static void for_each_wall_candidate(System& s, Particles& p, Visit&& visit) {
+    const Geometry& g = s.geometry();
     const double R = g.cylinder_radius;
     for (const std::uint32_t i : s.wall_candidates(kCylinder)) {
       const Vec3& x = p.x[i];
@@ -484,14 +483,10 @@ class ForceEngineImpl final : public ForceEngine {
         continue;
       }
       const double rho = std::sqrt(rho2);
-      const double dist = g.cylinder_radius - rho;
-      Vec3 n = rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0);
-      wall_contact(s, p, i, kCylinder, n, dist, table(p.material[i], wm), cc, loaded);
+      visit(i, kCylinder, rho > 0.0 ? Vec3(-x.x() / rho, -x.y() / rho, 0.0) : Vec3(1.0, 0.0, 0.0), R - rho);
     }
-    for (const std::uint32_t i : s.wall_candidates(kZMin))
-      wall_contact(s, p, i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min, table(p.material[i], wm), cc, loaded);
-    for (const std::uint32_t i : s.wall_candidates(kZMax))
-      wall_contact(s, p, i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z(), table(p.material[i], wm), cc, loaded);
+    for (const std::uint32_t i : s.wall_candidates(kZMin)) visit(i, kZMin, Vec3(0, 0, 1), p.x[i].z() - g.z_min);
+    for (const std::uint32_t i : s.wall_candidates(kZMax)) visit(i, kZMax, Vec3(0, 0, -1), g.z_max - p.x[i].z());
   }
 };
 
