@@ -348,9 +348,11 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
 
   const fs::path fsp = dir / "final_state.csv";
   FrameChoice use = frame;
+  std::optional<std::vector<Impact>> impacts;  // wall_impacts.csv, when the frame choice needs it first
   if (frame.kind == FrameChoice::Kind::wall_reached) {
     // the step of the value-th first wall touch (wall_impacts.csv holds each particle's first, in step order)
-    const std::vector<Impact> first = read_impacts((dir / "wall_impacts.csv").string());
+    impacts = read_impacts((dir / "wall_impacts.csv").string());
+    const std::vector<Impact>& first = *impacts;
     const double n = frame.value;
     if (!(n >= 1.0) || n != std::floor(n))
       throw InputError(fmt::format("--wall-reached {}: expected a whole number of particles >= 1", n));
@@ -393,7 +395,7 @@ RunAnalysis analyze_run(const std::string& dir_s, const FrameChoice& frame, cons
   const Context ctx = make_context(r.config, r.snap, o);
   r.a = analyze_snapshot(r.snap, ctx, o);
 
-  r.impacts = read_impacts((dir / "wall_impacts.csv").string());
+  r.impacts = impacts ? std::move(*impacts) : read_impacts((dir / "wall_impacts.csv").string());
   if (use.kind != FrameChoice::Kind::final_state) {  // impacts up to the analysed state
     std::erase_if(r.impacts, [&](const Impact& m) { return m.step > r.snap.step; });
   }
