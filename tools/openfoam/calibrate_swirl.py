@@ -475,7 +475,9 @@ def main(argv=None):
             s.add_argument("--markdown", default=None)
             s.add_argument("--csv", default=None)
     args = ap.parse_args(argv)
-    if args.utheta is None:  # the points found here or saved
+    if args.utheta is None and args.command == "run":
+        fail("give --utheta U [U ...]")
+    if args.utheta is None:  # report: the points found here or saved
         found = set()
         for d in (args.out, args.state):
             if os.path.isdir(d):
@@ -483,8 +485,8 @@ def main(argv=None):
                     m = re.match(r"u([0-9.eE+-]+)$", name)
                     if m:
                         found.add(float(m.group(1)))
-        if args.command == "run" or not found:
-            fail("give --utheta U [U ...] (no points found)" if args.command == "report" else "give --utheta U [U ...]")
+        if not found:
+            fail("give --utheta U [U ...] (no points found)")
         args.utheta = sorted(found)
     if args.command == "run":
         if args.jobs < 1:
