@@ -66,3 +66,10 @@ add_test(NAME cli_Sweep COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_sweep
 set_tests_properties(cli_Sweep PROPERTIES
   ENVIRONMENT "SLAGDEM=$<TARGET_FILE:slagdem>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   LABELS cli TIMEOUT 900)
+
+# the reproduction report made again from the committed results and states alone (a fresh clone's)
+add_test(NAME cli_ReproductionReport COMMAND ${SLAGDEM_PYTHON} -m unittest -v test_reproduction_report
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(cli_ReproductionReport PROPERTIES
+  ENVIRONMENT "SLAGDEM=$<TARGET_FILE:slagdem>;SLAGDEM_SOURCE=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+  LABELS cli TIMEOUT 600)

@@ -39,6 +39,7 @@ Exit status 0, or 2 on bad options.
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
@@ -602,10 +603,12 @@ def load_study(name, runs_dir, results_dir):
         rows = {r["point"]: r for r in rr if "point" in r}
     # points finished on another machine: their rows of the committed sweep.csv stand for them while
     # their run folders are not here (or are being run again)
-    committed = {}
+    committed, committed_failed = {}, {}
     csc = os.path.join(cdir, "sweep.csv")
     if st.kind == "runs" and os.path.isfile(csc):
-        committed = {r["point"]: r for r in read_csv_dicts(csc)[1] if r.get("status") == "finished"}
+        crows = read_csv_dicts(csc)[1]
+        committed = {r["point"]: r for r in crows if r.get("status") == "finished"}
+        committed_failed = {r["point"]: r for r in crows if str(r.get("status", "")).startswith("failed")}
     names = list(st.spec["point_names"]) if st.spec else []
     for n in list(rows) + list(committed):
         if n not in names:
@@ -639,6 +642,14 @@ def load_study(name, runs_dir, results_dir):
         elif p.row is not None:
             p.finished = p.row.get("status") == "finished"
             p.state = p.row.get("status") or "unknown"
+        cf = committed_failed.get(n)
+        if not p.finished and p.row is None and cf is not None:
+            # a fault stopped it on another machine, where the committed row says: so it stands while its
+            # folder is not here, or is only its record (energy.csv, no summary) and has not gone on since
+            e, end = (p.energy(), fnum(cf.get("t_over_tstar_end"))) if p.dir else (None, NAN)
+            if p.dir is None or (p.state.startswith("running or stopped") and e is not None and len(e["t"])
+                                 and finite(end) and e["t"][-1] <= end + 1e-6):
+                p.row, p.state = cf, cf["status"]
         if not p.finished and n in committed:
             p.dir, p.summary, p.row, p.finished, p.state = None, None, committed[n], True, "finished"
             n_committed += 1
@@ -823,12 +834,15 @@ def analyze_t100(st, analyzer, keep_dir=None):
                  and "layer.azimuthal_cv" in read_metrics_csv(mc))
         kept = os.path.join(keep_dir, p.name + ".csv") if keep_dir else None
         if not fresh:
-            if not analyzer.run(p.dir, out, tstar=100):
+            # a point restored from its record, or a run that wrote no frames: nothing to analyze here
+            frames = glob.glob(os.path.join(p.dir, "particles", "frame-*.vtp"))
+            if not frames or not analyzer.run(p.dir, out, tstar=100):
                 # a point restored from its record has no frames: the analysis kept beside the results
                 if kept and os.path.isfile(kept) and "layer.azimuthal_cv" in read_metrics_csv(kept):
                     mc = kept
                 else:
-                    p.m100_note = "no analysis at t/t* = 100" + (" (--no-analyze)" if not analyzer.enabled else "")
+                    p.m100_note = "no analysis at t/t* = 100" + (
+                        " (--no-analyze)" if not analyzer.enabled else " (no VTK frames)" if not frames else "")
                     continue
         m = read_metrics_csv(mc)
         if not m:
@@ -1337,13 +1351,7 @@ def readings_section(studies, out):
             lab = p.values.get(axis)
             if lab is not None and lab not in labels:
                 labels.append(lab)
-        # the energy-sample interval: a time of a maximum cannot be resolved more finely
-        sample = NAN
-        for p in fin:
-            e = p.energy()
-            if e is not None and len(e["t"]) > 2:
-                dtt = float(np.median(np.diff(e["t"])))
-                sample = dtt if not finite(sample) else max(sample, dtt)
+        sample = energy_sample(fin)
         ship = next((lab for lab in labels if same_label(lab, shipped)), None)
         others = [lab for lab in labels if lab != ship]
         if name == "rolling":
@@ -1381,6 +1389,18 @@ def readings_section(studies, out):
             out.append("")
 
 
+def energy_sample(points):
+    """The largest energy-sample interval [t*] of the points: the time of a maximum cannot be resolved more
+    finely than that."""
+    sample = NAN
+    for p in points:
+        e = p.energy()
+        if e is not None and len(e["t"]) > 2:
+            dtt = float(np.median(np.diff(e["t"])))
+            sample = dtt if not finite(sample) else max(sample, dtt)
+    return sample
+
+
 def full_height_section(fh, ss, results_dir, out):
     """The study's own case (60,500 particles, 10 mm) against the slices' seed spread: every metric of a full
     run set against mean ± 2σ of the three slice seeds, and the K*(t) curves in one figure."""
@@ -1402,6 +1422,8 @@ def full_height_section(fh, ss, results_dir, out):
         z = p.values.get("z", "")
         if z not in zs:
             zs.append(z)
+    # a time of a maximum is resolved to one energy sample of the slices or the full runs
+    sample = energy_sample(fin + ([p for p in ss.points if p.finished] if ss is not None else []))
     for case, regime in FULL_CASES.items():
         mine = [p for p in fin if p.case == case]
         if not mine:
@@ -1425,10 +1447,14 @@ def full_height_section(fh, ss, results_dir, out):
                 if sl.n < 2:
                     cells.append(f"{g(v)} (no slice spread yet)")
                     continue
-                d, lim = v - sl.mean, 2 * sl.std
+                d, two_sigma = v - sl.mean, 2 * sl.std
+                lim, floor = two_sigma, ""
+                if key.endswith("t_over_tstar") and finite(sample) and sample > two_sigma:
+                    lim, floor = sample, f", floor one energy sample = {g(sample, 2)} t*"
                 inside = abs(d) <= lim
                 rel = f", {100 * d / sl.mean:+.2g} %" if sl.mean != 0 else ""
-                cells.append(f"{g(v)}; {'**inside**' if inside else '**outside**'} (Δ = {g(d, 3)}{rel}, 2σ = {g(lim, 2)})")
+                cells.append(f"{g(v)}; {'**inside**' if inside else '**outside**'} "
+                             f"(Δ = {g(d, 3)}{rel}, 2σ = {g(two_sigma, 2)}{floor})")
             out.append(f"| {desc} | " + " | ".join(cells) + " |")
         out.append("")
     full_height_figure(fh, ss, os.path.join(results_dir, "full_height", "k_star_full_vs_slice.png"))

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs (or continues) one study of the reproduction and copies its results into results/reproduction/.
 #
-#   tools/studies/reproduction/run.sh STUDY [-j N]     STUDY: seed_spread, tangential_ratio, insertion,
+#   tools/studies/reproduction/run.sh STUDY [-j N] [--dry-run]
+#                                                      STUDY: seed_spread, tangential_ratio, insertion,
 #                                                      packing, wall_rolling, cohesion, rolling, time_step,
 #                                                      sticky_dt, fully_developed, full_height, example
 #
@@ -42,6 +43,8 @@ defer=()
 while read -r p; do [ -n "$p" ] && defer+=(--defer "$p"); done < <(/usr/bin/python3 "$here/committed_rows.py" defer "$res/sweep.csv" "$out/points")
 status=0
 "$SLAGDEM" sweep "$here/$study.yaml" --out "$out" "${reuse[@]}" "${defer[@]}" "$@" || status=$?
+# --dry-run lists what would run: nothing is copied to results/ or saved as state
+for a in "$@"; do [ "$a" = --dry-run ] && exit $status; done
 mkdir -p "$res"
 for f in "$out"/sweep.json "$out"/*.png "$out"/k_star_*.csv "$out"/metrics_vs_*.csv; do
   [ -f "$f" ] && cp "$f" "$res/"
