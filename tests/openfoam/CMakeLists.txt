@@ -14,7 +14,7 @@ endforeach()
 
 # the coupled runs (slagdemFoam + the DEM) on the quick cases of cases/coupled/
 # (Parallel: the decomposed quick cases on 2 processes, when the DEM has MPI built in)
-set(coupled_groups Quick VoidFraction OneWay BadDemInput Restart MomentumConservation Calibration)
+set(coupled_groups Quick VoidFraction OneWay BadDemInput Restart MomentumConservation Calibration Sensitivity)
 if(SLAGDEM_WITH_MPI)
   list(APPEND coupled_groups Parallel)
 endif()

@@ -848,5 +848,86 @@ class Calibration(unittest.TestCase):
         self.assertIsNone(calibrate_swirl.matching_utheta(pts, 5.5))
 
 
+class Sensitivity(unittest.TestCase):
+    """tools/openfoam/sensitivity.py: the points of a small sensitivity sweep (NSP-NSW at 8 m/s, Di Felice
+    and Gidaspow two-way, Di Felice one-way, seeds 1 and 2, 2000 DEM steps) carry their drag law, coupling
+    and insertion seed into the case; the seed changes the insertion, the drag law and the coupling the
+    particles' motion; each point's analysis is kept; the report made from the saved states alone is the
+    report made from the run folders; the rule of the verdict; bad arguments exit with 2."""
+
+    TOOL = os.path.join(SOURCE, "tools", "openfoam", "sensitivity.py")
+
+    def tool(self, *args, check=True):
+        p = subprocess.run([sys.executable, self.TOOL, *args], cwd=WORK, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+        if check and p.returncode != 0:
+            raise AssertionError(f"sensitivity.py {' '.join(args)} failed (exit {p.returncode}):\n" + p.stdout[-3000:])
+        return p
+
+    def test_points_state_report(self):
+        base = os.path.join(WORK, "sensitivity")
+        shutil.rmtree(base, ignore_errors=True)
+        os.makedirs(base)
+        sel = ["--seeds", "1", "2", "--drag-laws", "DiFelice", "Gidaspow", "--end-time", "2e-5",
+               "--out", os.path.join(base, "runs"), "--state", os.path.join(base, "state")]
+        self.tool("run", *sel, "-j", "2")
+        top = os.path.join(base, "runs", "nsp-nsw", "u8")
+        names = sorted(os.listdir(top))
+        self.assertEqual(names, [f"drag={d}_coupling={c}_seed={s}" for d, c in
+                                 (("DiFelice", "oneWay"), ("DiFelice", "twoWay"), ("Gidaspow", "twoWay")) for s in (1, 2)])
+        finals = {}
+        for n in names:
+            law, cpl, seed = re.match(r"drag=(\w+)_coupling=(\w+)_seed=(\d+)", n).groups()
+            with open(os.path.join(top, n, "constant", "couplingProperties")) as f:
+                props = f.read()
+            self.assertRegex(props, rf"(?m)^dragLaw\s+{law};")
+            self.assertRegex(props, rf"(?m)^coupling\s+{cpl};")
+            with open(os.path.join(top, n, "dem", "case.resolved.yaml")) as f:
+                self.assertRegex(f.read(), rf"insertion: {{[^}}]*seed: {seed},")
+            with open(os.path.join(top, n, "dem", "final_state.csv")) as f:
+                finals[n] = f.read()
+            self.assertTrue(os.path.isfile(os.path.join(base, "metrics", "nsp-nsw", "u8", n + ".csv")), n)
+        one = "drag=DiFelice_coupling=twoWay_seed=1"
+        for other in ("drag=DiFelice_coupling=twoWay_seed=2", "drag=Gidaspow_coupling=twoWay_seed=1",
+                      "drag=DiFelice_coupling=oneWay_seed=1"):
+            self.assertNotEqual(finals[one], finals[other], other)
+        a, b = os.path.join(base, "a.csv"), os.path.join(base, "b.csv")
+        self.tool("report", *sel, "--csv", a, "--markdown", os.path.join(base, "a.md"))
+        shutil.move(os.path.join(base, "runs"), os.path.join(base, "runs.away"))  # (another machine)
+        self.tool("report", *sel, "--csv", b)
+        with open(a) as fa, open(b) as fb:
+            ta = fa.read()
+            self.assertEqual(ta, fb.read())
+        rows = list(csv.DictReader(ta.splitlines()))
+        self.assertEqual({(r["drag_law"], r["coupling"]) for r in rows},
+                         {("DiFelice", "twoWay"), ("Gidaspow", "twoWay"), ("DiFelice", "oneWay")})
+        self.assertTrue(all(r["n"] == "2" for r in rows if r["metric"] == "impacts"))
+        alpha = [r for r in rows if r["metric"] == "min_alpha"]
+        self.assertTrue(all(0.3 < float(r["mean"]) < 1 for r in alpha if r["coupling"] == "twoWay"))
+        self.assertEqual([r["n"] for r in alpha if r["coupling"] == "oneWay"], ["0"])  # (no alpha field)
+
+    def test_verdict_rule(self):
+        sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))
+        import sensitivity
+        base = (1.0, 0.1, 3)
+        d, v = sensitivity.compare(base, (2.0, 0.1, 3))  # 1 > 2 sqrt(0.02) = 0.283
+        self.assertAlmostEqual(d, 1.0)
+        self.assertEqual(v, "moves")
+        self.assertEqual(sensitivity.compare(base, (1.25, 0.1, 3))[1], "within")
+        self.assertEqual(sensitivity.compare(base, (1.3, 0.1, 3))[1], "moves")
+        self.assertEqual(sensitivity.compare(base, (9.0, 0.1, 1))[1], "no spread yet")
+
+    def test_bad_arguments(self):
+        os.makedirs(WORK, exist_ok=True)
+        for args, msg in ((["--seeds", "1", "1"], "--seeds must be distinct"), (["--utheta", "0"], "--utheta must be > 0"),
+                          (["-j", "0"], "-j must be >= 1")):
+            p = self.tool("run", *args, check=False)
+            self.assertEqual(p.returncode, 2, args)
+            self.assertIn(msg, p.stdout)
+        p = self.tool("run", "--drag-laws", "Stokes", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("invalid choice: 'Stokes'", p.stdout)
+
+
 if __name__ == "__main__":
     unittest.main()

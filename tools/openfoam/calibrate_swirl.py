@@ -215,19 +215,29 @@ def solver():
 def run_point(u, regime, args):
     case_root = os.path.join(args.out, label(u))
     case = os.path.join(case_root, regime, "slice")
-    state = os.path.join(args.state, label(u), regime)
+
+    def make():
+        rc = subprocess.run([sys.executable, os.path.join(HERE, "make_coupled_cases.py"), "--out", case_root,
+                             "--regimes", regime, "--variants", "slice", "--utheta", f"{u:g}"],
+                            stdout=subprocess.DEVNULL).returncode
+        return None if rc == 0 else "make_coupled_cases.py failed"
+    return run_case(f"{label(u)} {regime}", case, os.path.join(args.state, label(u), regime), make, args)
+
+
+def run_case(tag, case, state, make, args, prog="calibrate_swirl"):
+    """Runs one point (its case folder CASE, written by make() -> None or an error) to args.end_time, or
+    with args.until_plateau on to its plateau; restores it from STATE when its folder is not here, saves
+    its state there after it stops or finishes. Returns None or an error."""
     env = dict(os.environ)
     env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
     env.setdefault("FOAM_ETC", env["WM_PROJECT_DIR"] + "/etc")
     if not os.path.isdir(case):
-        rc = subprocess.run([sys.executable, os.path.join(HERE, "make_coupled_cases.py"), "--out", case_root,
-                             "--regimes", regime, "--variants", "slice", "--utheta", f"{u:g}"],
-                            stdout=subprocess.DEVNULL).returncode
-        if rc != 0:
-            return f"{label(u)} {regime}: make_coupled_cases.py failed"
+        err = make()
+        if err:
+            return f"{tag}: {err}"
         if os.path.isdir(state):
             restore_state(state, case)
-            print(f"calibrate_swirl: {label(u)} {regime}: restored from {state}", flush=True)
+            print(f"{prog}: {tag}: restored from {state}", flush=True)
     end = args.end_time
     if args.until_plateau:  # (a point extended earlier goes on from where it got)
         end = max(end, times(case)[-1][0])
@@ -239,9 +249,9 @@ def run_point(u, regime, args):
         else:
             with open(os.path.join(case, "log.blockMesh"), "w") as log:
                 if subprocess.run(["blockMesh"], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env).returncode != 0:
-                    return f"{label(u)} {regime}: blockMesh failed (see {case}/log.blockMesh)"
+                    return f"{tag}: blockMesh failed (see {case}/log.blockMesh)"
             start = times(case)[-1][1]
-            print(f"calibrate_swirl: {label(u)} {regime}: from t = {start} s to {end:g} s "
+            print(f"{prog}: {tag}: from t = {start} s to {end:g} s "
                   f"(log: {case}/log.slagdemFoam)", flush=True)
             with open(os.path.join(case, "log.slagdemFoam"), "a") as log:
                 p = subprocess.Popen([args.solver], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env,
@@ -250,19 +260,19 @@ def run_point(u, regime, args):
                 rc = p.wait()
             save_state(case, state)
             if stopping:
-                return f"{label(u)} {regime}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
+                return f"{tag}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
             if rc != 0 or not finished(case):
-                return f"{label(u)} {regime}: slagdemFoam failed (exit {rc}; see {case}/log.slagdemFoam)"
+                return f"{tag}: slagdemFoam failed (exit {rc}; see {case}/log.slagdemFoam)"
         if shortened(case):
-            print(f"calibrate_swirl: {label(u)} {regime}: ended at t = {times(case)[-1][1]} s by SLAGDEM_MAX_STEPS "
+            print(f"{prog}: {tag}: ended at t = {times(case)[-1][1]} s by SLAGDEM_MAX_STEPS "
                   f"(counted as finished while it is set)", flush=True)
             return None
         if not args.until_plateau:
-            print(f"calibrate_swirl: {label(u)} {regime}: finished at t = {end:g} s"
+            print(f"{prog}: {tag}: finished at t = {end:g} s"
                   + (", kept" if kept else f"; state saved in {state}"), flush=True)
             return None
         verdict, next_end = plateau_verdict(case, args)
-        print(f"calibrate_swirl: {label(u)} {regime}: at t = {end:g} s: {verdict}", flush=True)
+        print(f"{prog}: {tag}: at t = {end:g} s: {verdict}", flush=True)
         if next_end is None:
             return None
         end = next_end
