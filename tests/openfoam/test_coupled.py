@@ -905,6 +905,14 @@ class Sensitivity(unittest.TestCase):
         alpha = [r for r in rows if r["metric"] == "min_alpha"]
         self.assertTrue(all(0.3 < float(r["mean"]) < 1 for r in alpha if r["coupling"] == "twoWay"))
         self.assertEqual([r["n"] for r in alpha if r["coupling"] == "oneWay"], ["0"])  # (no alpha field)
+        # a finished point's state has no checkpoint; restored elsewhere it is kept, not run again
+        saved = os.path.join(base, "state", "nsp-nsw", "u8", one)
+        self.assertFalse(os.path.isdir(os.path.join(saved, "dem", "checkpoints")))
+        self.assertTrue(os.path.isfile(os.path.join(saved, "2e-05", "U.gz")))
+        p = self.tool("run", *sel)
+        self.assertEqual(p.stdout.count("restored from"), 6, p.stdout)
+        self.assertEqual(p.stdout.count("finished at t = 2e-05 s, kept"), 6, p.stdout)
+        self.assertNotIn("from t = 0 s", p.stdout)
 
     def test_verdict_rule(self):
         sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))

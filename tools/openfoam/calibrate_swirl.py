@@ -157,9 +157,10 @@ def gunzip(src, dst):
         shutil.copyfileobj(f, g)
 
 
-def save_state(case, state):
+def save_state(case, state, lean=False):
     """Saves what the report needs and what continues the point: its latest time folder and the DEM
-    checkpoint of that time."""
+    checkpoint of that time (lean: no checkpoint for a point run to its end, which is then kept but
+    cannot be continued past it)."""
     tmp = state + ".new"
     shutil.rmtree(tmp, ignore_errors=True)
     os.makedirs(os.path.join(tmp, "dem"))
@@ -185,8 +186,9 @@ def save_state(case, state):
             os.makedirs(dst, exist_ok=True)
             for name in files:
                 gz(os.path.join(root, name), os.path.join(dst, name + ".gz"))
-        os.makedirs(os.path.join(tmp, "dem", "checkpoints"))
-        gz(os.path.join(dem, "checkpoints", ck), os.path.join(tmp, "dem", "checkpoints", ck + ".gz"))
+        if not (lean and whole_run(case)):
+            os.makedirs(os.path.join(tmp, "dem", "checkpoints"))
+            gz(os.path.join(dem, "checkpoints", ck), os.path.join(tmp, "dem", "checkpoints", ck + ".gz"))
     shutil.rmtree(state, ignore_errors=True)
     os.makedirs(os.path.dirname(state), exist_ok=True)
     os.replace(tmp, state)
@@ -245,7 +247,7 @@ def run_case(tag, case, state, make, args, prog="calibrate_swirl"):
         set_end_time(case, end, times(case)[-1][0])
         kept = finished(case)
         if kept:
-            save_state(case, state)
+            save_state(case, state, getattr(args, "lean", False))
         else:
             with open(os.path.join(case, "log.blockMesh"), "w") as log:
                 if subprocess.run(["blockMesh"], cwd=case, stdout=log, stderr=subprocess.STDOUT, env=env).returncode != 0:
@@ -258,7 +260,7 @@ def run_case(tag, case, state, make, args, prog="calibrate_swirl"):
                                      start_new_session=True)
                 procs.append(p)
                 rc = p.wait()
-            save_state(case, state)
+            save_state(case, state, getattr(args, "lean", False))
             if stopping:
                 return f"{tag}: stopped at t = {times(case)[-1][1]} s; its state is saved in {state}"
             if rc != 0 or not finished(case):

@@ -16,7 +16,8 @@ studies (results/reproduction/report.md).
 run     Points are OUT/<regime>/u<U>/drag=<law>_coupling=<twoWay|oneWay>_seed=<s>/ (default OUT:
         runs/sensitivity), N at a time (default 1). They run, stop, continue and are restored exactly
         as calibrate_swirl.py's points (its run_case): their states are saved in STATE/<regime>/u<U>/
-        <point>/ (default results/drag-vs-body-force/sensitivity/state). After a point finishes,
+        <point>/ (default results/drag-vs-body-force/sensitivity/state); a finished point's without its
+        DEM checkpoint (it is kept, and cannot be continued past its end). After a point finishes,
         `slagdem analyze` of its final state is kept in STATE/../metrics/<regime>/u<U>/<point>.csv,
         so that the report can be made where the run folders are not.
 report  Per point: the first wall impacts of the whole run (number, speed mean / std, angle mean), K
@@ -129,6 +130,7 @@ def cmd_run(args):
     args.solver = calibrate_swirl.solver()
     exe = slagdem()
     args.until_plateau = False
+    args.lean = True  # (a finished point's state: its outputs and last gas fields, no checkpoint)
     if args.end_time <= 0:
         fail(f"--end-time must be > 0 s, got {args.end_time:g}")
 
