@@ -839,6 +839,22 @@ class Calibration(unittest.TestCase):
         self.assertIn("at t = 6e-05 s: no plateau followed by 0.05 t* by t/t* = 0.3 (--max-tstar): done", p.stdout)
         self.assertTrue(os.path.isdir(os.path.join(base, "state", "u6", "nsp-nsw", "6e-05")))
 
+    def test_shipped(self):
+        """--shipped runs each regime at the swirl of its committed case (make_coupled_cases.UTHETA)."""
+        base = os.path.join(WORK, "calibration-shipped")
+        shutil.rmtree(base, ignore_errors=True)
+        u = make_coupled_cases.UTHETA["sp-sw"]
+        p = self.tool("run", "--shipped", "--regimes", "sp-sw", "--state", os.path.join(base, "state"),
+                      "--out", os.path.join(base, "A"), "--end-time", "1e-5")
+        self.assertIn(f"u{u:g} sp-sw: finished at t = 1e-05 s", p.stdout)
+        with open(os.path.join(base, "A", f"u{u:g}", "sp-sw", "slice", "constant", "couplingProperties")) as f:
+            self.assertRegex(f.read(), rf"(?m)^\s+Utheta\s+{u:g};")
+        with open(os.path.join(SOURCE, "cases", "coupled", "sp-sw", "slice", "constant", "couplingProperties")) as f:
+            self.assertRegex(f.read(), rf"(?m)^\s+Utheta\s+{u:g};")  # (the committed case has it too)
+        p = self.tool("run", "--shipped", "--utheta", "6", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("not both", p.stdout)
+
     def test_matching_utheta(self):
         sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))
         import calibrate_swirl

@@ -80,7 +80,7 @@ def main(argv=None):
     ncpu = os.cpu_count() or 1
     if ncpu < 2:
         ap.error("needs two cores (the runs go side by side)")
-    utheta = a.utheta if a.utheta is not None else make_coupled_cases.UTHETA
+    utheta = a.utheta if a.utheta is not None else make_coupled_cases.UTHETA[a.regime]
     end = a.steps * make_coupled_cases.DEM_DT
     rows = []
     for rep in range(a.reps):

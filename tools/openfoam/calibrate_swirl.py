@@ -7,11 +7,11 @@ For each target mean azimuthal gas velocity <u_theta> and each regime, the coupl
 of the regime's body-force slice run: the mean speed and its ratio to the body force's, the spread
 (standard deviation, quantiles) and the angles.
 
-  tools/openfoam/calibrate_swirl.py run --utheta 6 7 8 [--regimes nsp-nsw ...] [--end-time T] [-j N]
+  tools/openfoam/calibrate_swirl.py run --utheta 6 7 8 | --shipped [--regimes nsp-nsw ...] [--end-time T] [-j N]
   tools/openfoam/calibrate_swirl.py report [--body-force DIR] [--markdown FILE] [--csv FILE]
 
 run     Points are OUT/u<U>/<regime>/ (default OUT: runs/calibration), N at a time (default 1; each
-        point is one process). With --until-plateau a point goes on after --end-time in chunks of
+        point is one process); --shipped: each regime at the swirl its committed case has. With --until-plateau a point goes on after --end-time in chunks of
         --chunk-tstar t* (default 100) until `slagdem analyze`'s equilibrium detector finds a plateau
         that began at least --after-tstar t* (default 100) before the end, or to --max-tstar (default
         3000): the fully developed coupled runs (t* is the coupled case's time.t_star, the body-force
@@ -20,9 +20,10 @@ run     Points are OUT/u<U>/<regime>/ (default OUT: runs/calibration), N at a ti
         that is not here but whose state was saved (STATE, default
         results/drag-vs-body-force/calibration/state/, e.g. on another machine) is restored first.
         After a point stops (Ctrl-C, TERM) or finishes, its state is saved to STATE/u<U>/<regime>/:
-        the DEM run's case.resolved.yaml, summary.json, energy.csv.gz, wall_impacts.csv.gz, the
-        solver's coupling.csv.gz, its latest time folder and the DEM checkpoint of that time, each
-        file gzipped (a finished point can so be continued to a later --end-time elsewhere too).
+        the DEM run's case.resolved.yaml, summary.json, energy.csv.gz, wall_impacts.csv.gz (and,
+        run to its end, final_state.csv.gz), the solver's coupling.csv.gz, its latest time folder
+        and the DEM checkpoint of that time, each file gzipped (a finished point can so be
+        continued to a later --end-time elsewhere too, or checked for its plateau).
 report  From the points here or, where not here, their saved states: per regime and <u_theta>,
         the impacts of the whole run (number, first time, speed mean / std / quantiles, angle mean /
         std / quantiles), the mean speed over the body force's (within 10 %: yes / no), and the
@@ -56,6 +57,9 @@ import make_coupled_cases  # noqa: E402
 REGIMES = make_coupled_cases.REGIMES
 STATE = os.path.join(ROOT, "results", "drag-vs-body-force", "calibration", "state")
 KEPT = ["case.resolved.yaml", "summary.json", "energy.csv", "wall_impacts.csv"]  # of dem/
+# and of a point run to its end (not lean): its final state, which `slagdem analyze` (the plateau
+# check of --until-plateau, the comparisons) reads where the run folder is restored from the state
+KEPT_FINISHED = ["final_state.csv"]
 TOLERANCE = 0.10
 
 stopping = False
@@ -165,7 +169,7 @@ def save_state(case, state, lean=False):
     shutil.rmtree(tmp, ignore_errors=True)
     os.makedirs(os.path.join(tmp, "dem"))
     dem = os.path.join(case, "dem")
-    for name in KEPT:
+    for name in KEPT + ([] if lean else KEPT_FINISHED if whole_run(case) else []):
         src = os.path.join(dem, name)
         if os.path.isfile(src):
             if name.endswith(".csv"):
@@ -296,7 +300,7 @@ def plateau_verdict(case, args):
     t_end = times(case)[-1][0] / t_star
     eq = a["equilibrium"]
     if eq.get("reached") and t_end >= eq["t_eq_over_tstar"] + args.after_tstar - 1e-9:
-        return (f"a plateau from t/t* = {eq['t_eq_over_tstar']:.4g} (K* = {eq['mean_over_max']:.4g}), "
+        return (f"a plateau from t/t* = {eq['t_eq_over_tstar']:.4g} (K/K_max = {eq['mean_over_max']:.4g}), "
                 f"and {t_end - eq['t_eq_over_tstar']:.4g} t* after its start: done", None)
     if t_end >= args.max_tstar - 1e-9:
         return f"no plateau followed by {args.after_tstar:g} t* by t/t* = {t_end:.4g} (--max-tstar): done", None
@@ -324,7 +328,7 @@ def cmd_run(args):
                 fail(f"--{name.replace('_', '-')} must be > 0, got {getattr(args, name):g}")
     if args.end_time <= 0:
         fail(f"--end-time must be > 0 s, got {args.end_time:g}")
-    for u in args.utheta:
+    for u in args.utheta or []:
         if not u > 0:
             fail(f"--utheta values must be > 0 m/s, got {u:g}")
 
@@ -337,7 +341,10 @@ def cmd_run(args):
 
     signal.signal(signal.SIGINT, stop)
     signal.signal(signal.SIGTERM, stop)
-    points = [(u, r) for u in args.utheta for r in args.regimes]
+    if args.shipped:
+        points = [(make_coupled_cases.UTHETA[r], r) for r in args.regimes]
+    else:
+        points = [(u, r) for u in args.utheta for r in args.regimes]
     errors = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as ex:
         futures = [ex.submit(lambda ur: None if stopping else run_point(ur[0], ur[1], args), pt) for pt in points]
@@ -473,6 +480,8 @@ def main(argv=None):
             s.add_argument("--end-time", type=float, default=make_coupled_cases.VARIANTS["slice"]["intervals"]
                            * make_coupled_cases.VARIANTS["slice"]["interval"] * make_coupled_cases.DEM_DT)
             s.add_argument("-j", "--jobs", type=int, default=1)
+            s.add_argument("--shipped", action="store_true",
+                           help="instead of --utheta: each regime at its shipped swirl (make_coupled_cases.UTHETA)")
             s.add_argument("--until-plateau", action="store_true",
                            help="after --end-time, go on in chunks until the equilibrium detector finds a plateau "
                                 "followed by --after-tstar t*, or --max-tstar")
@@ -487,9 +496,11 @@ def main(argv=None):
             s.add_argument("--markdown", default=None)
             s.add_argument("--csv", default=None)
     args = ap.parse_args(argv)
-    if args.utheta is None and args.command == "run":
-        fail("give --utheta U [U ...]")
-    if args.utheta is None:  # report: the points found here or saved
+    if args.command == "run" and args.shipped and args.utheta is not None:
+        fail("give --utheta U [U ...] or --shipped, not both")
+    if args.utheta is None and args.command == "run" and not args.shipped:
+        fail("give --utheta U [U ...] (or --shipped)")
+    if args.utheta is None and args.command == "report":  # the points found here or saved
         found = set()
         for d in (args.out, args.state):
             if os.path.isdir(d):

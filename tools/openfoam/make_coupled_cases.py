@@ -28,9 +28,10 @@ import make_case  # noqa: E402
 
 REGIMES = ["nsp-nsw", "nsp-sw", "sp-nsw", "sp-sw"]
 DEM_DT = 1e-8
-# the target mean azimuthal gas velocity [m/s]: the first wall impacts of the NSP-NSW slice then have
-# the mean speed of the body-force slice case (cases/coupled/README.md: Calibration of the swirl)
-UTHETA = 6.0
+# the target mean azimuthal gas velocity [m/s] of each regime: the first wall impacts of its slice over
+# the whole run then have the mean speed of its body-force slice case, within 10 % (calibrate_swirl.py;
+# cases/coupled/README.md: Calibration of the swirl). One swirl does not serve all four.
+UTHETA = {"nsp-nsw": 8.0, "nsp-sw": 16.0, "sp-nsw": 7.0, "sp-sw": 14.0}
 VARIANTS = {
     # a few coupling intervals: CI
     "quick": {"interval": 100, "drag": 10, "intervals": 5, "write_every": 5, "void": "divided"},
@@ -180,13 +181,14 @@ def write(out, regime, variant, utheta):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=os.path.join(ROOT, "cases", "coupled"))
-    ap.add_argument("--utheta", type=float, default=UTHETA)
+    ap.add_argument("--utheta", type=float, default=None,
+                    help="target <u_theta> [m/s] of every case written (default: each regime's, UTHETA)")
     ap.add_argument("--regimes", nargs="*", default=REGIMES)
     ap.add_argument("--variants", nargs="*", default=list(VARIANTS))
     a = ap.parse_args(argv)
     for r in a.regimes:
         for v in a.variants:
-            write(os.path.join(a.out, r, v), r, v, a.utheta)
+            write(os.path.join(a.out, r, v), r, v, UTHETA[r] if a.utheta is None else a.utheta)
     return 0
 
 
