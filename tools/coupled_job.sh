@@ -1,28 +1,39 @@
 #!/usr/bin/env bash
 # Drag against body force: runs the four coupled slice cases (cases/coupled/<regime>/slice: the
 # swirling gas of slagdemFoam drives the particles) and compares their wall layers with the
-# body-force slice runs of the main job (tools/main_job.sh, which must have run first).
-#   tools/coupled_job.sh [--end-time T]
-#     --end-time T   a shortened job: every coupled run to T seconds of gas time (the slices' own end
-#                    is 0.09 s) in runs/coupled-T<T>/, its report in runs/coupled-T<T>/report/
-#                    (results/ is only written by the full job)
+# body-force slice runs at matched states: at both plateaus (the coupled runs' final states against
+# the reproduction's fully developed body-force runs, restored from their committed states) and at
+# the same number of particles that have reached the wall (against the main job's runs:
+# tools/main_job.sh must have run first).
+#   tools/coupled_job.sh [--end-time T] [--wall-reached N]
+#     --end-time T      a shortened job: every coupled run to T seconds of gas time (the slices' own end
+#                       is 0.09 s) in runs/coupled-T<T>/, its report in runs/coupled-T<T>/report/
+#                       (results/ is only written by the full job)
+#     --wall-reached N  the second comparison at N particles at the wall (default 2500: every run of
+#                       both kinds gets there; the main job's SP-SW has 2611 at its end)
 # Runs go to runs/coupled/<regime>/ (a copy of the committed case, its DEM run folder dem/), the
-# report, figures and their CSVs to results/drag-vs-body-force/. Run it again after an
+# reports, figures and their CSVs to results/drag-vs-body-force/ (at the plateaus) and its
+# wall_reached/, the table of both to results/drag-vs-body-force/matched.md. Run it again after an
 # interruption: finished runs are kept, stopped ones continue from their last gas write time, and
 # so do runs that ended before the committed case's endTime (after endTime was raised). Delete
 # runs/coupled/ to start over after any other change of a case.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 END=""
+WALL_REACHED=2500
 while [ $# -gt 0 ]; do
   case "$1" in
     --end-time) END="${2:-}"; shift 2 || true ;;
-    *) echo "usage: tools/coupled_job.sh [--end-time T]" >&2; exit 2 ;;
+    --wall-reached) WALL_REACHED="${2:-}"; shift 2 || true ;;
+    *) echo "usage: tools/coupled_job.sh [--end-time T] [--wall-reached N]" >&2; exit 2 ;;
   esac
 done
 if [ -n "$END" ] && ! awk -v t="$END" 'BEGIN { exit !(t + 0 > 0 && t == t + 0) }'; then
   echo "coupled_job: --end-time needs a time > 0 in s, got '$END'" >&2; exit 2
 fi
+case "$WALL_REACHED" in
+  ''|*[!0-9]*|0*) echo "coupled_job: --wall-reached needs a number of particles >= 1, got '$WALL_REACHED'" >&2; exit 2 ;;
+esac
 RUNS=runs/coupled
 REPORT=results/drag-vs-body-force
 [ -n "$END" ] && RUNS=runs/coupled-T$END && REPORT=$RUNS/report
@@ -106,14 +117,47 @@ status=0
 printf '%s\n' "${REGIMES[@]}" | xargs -P "$(nproc)" -I{} bash -c 'set -o pipefail; run_one {} 2>&1 | sed -u "s/^/[{}] /"' || status=$?
 echo "coupled_job: the four coupled runs took $(( $(date +%s) - start )) s"
 
-dirs=(); labels=()
-for r in "${REGIMES[@]}"; do dirs+=("runs/body-force/$r-slice"); labels+=("${r^^} body force"); done
+drag=(); drag_labels=()
 for r in "${REGIMES[@]}"; do
-  if finished "$r"; then dirs+=("$RUNS/$r/dem"); labels+=("${r^^} drag")
-  else echo "coupled_job: $r did not finish (see $RUNS/$r); left out of the figures" >&2; status=1; fi
+  if finished "$r"; then drag+=("$RUNS/$r/dem"); drag_labels+=("${r^^} drag")
+  else echo "coupled_job: $r did not finish (see $RUNS/$r); left out of the comparison" >&2; status=1; fi
 done
-"$SLAGDEM" compare "${dirs[@]}" --labels "${labels[@]}" --reference "${dirs[0]}" --reanalyze --out "$REPORT"
-/usr/bin/python3 tools/openfoam/impact_distributions.py $(for k in "${!dirs[@]}"; do printf '%s=%s ' "${labels[$k]// /_}" "${dirs[$k]}"; done) \
-  > "$REPORT/first_impacts.md"
-echo "coupled_job: report in $REPORT/report.md (first-impact distributions: first_impacts.md)"
+# 1. at both plateaus: each coupled run's final state (its case ends past its plateau,
+#    cases/coupled/README.md) against the body force's fully developed run (the reproduction's
+#    fully_developed study, restored from its committed states where it is not here)
+tools/studies/reproduction/state.sh restore results/reproduction/state/fully_developed runs/reproduction/fully_developed > /dev/null
+dirs=(); labels=()
+for r in "${REGIMES[@]}"; do
+  d=$(ls -d runs/reproduction/fully_developed/points/"$r"-slice_* 2>/dev/null | head -1 || true)
+  [ -n "$d" ] && [ -f "$d/final_state.csv" ] || { echo "coupled_job: no fully developed body-force run of $r (tools/studies/reproduction/run.sh fully_developed)" >&2; exit 1; }
+  dirs+=("$d"); labels+=("${r^^} body force")
+done
+"$SLAGDEM" compare "${dirs[@]}" "${drag[@]}" --labels "${labels[@]}" "${drag_labels[@]}" --reference "${dirs[0]}" \
+  --reanalyze --out "$REPORT"
+# 2. at the same number of particles that have reached the wall: the main job's body-force runs
+#    (frames every 10 t*) and the coupled runs (frames at the gas write times), each at its frame
+#    nearest the step at which WALL_REACHED particles had touched the wall
+bf=(); for r in "${REGIMES[@]}"; do bf+=("runs/body-force/$r-slice"); done
+short=()
+for d in "${bf[@]}" "${drag[@]}"; do
+  n=$(( $(wc -l < "$d/wall_impacts.csv") - 1 ))  # (one row per particle: its first wall impact)
+  [ "$n" -lt "$WALL_REACHED" ] && short+=("$d: $n")
+done
+rm -rf "$REPORT/wall_reached"
+if [ ${#short[@]} -eq 0 ]; then
+  "$SLAGDEM" compare "${bf[@]}" "${drag[@]}" --labels "${labels[@]}" "${drag_labels[@]}" --reference "${bf[0]}" \
+    --wall-reached "$WALL_REACHED" --reanalyze --out "$REPORT/wall_reached"
+else
+  echo "coupled_job: fewer than $WALL_REACHED particles reached the wall in: ${short[*]}; no comparison at $WALL_REACHED particles (--wall-reached)" >&2
+  # (a shortened job gets no particle to the wall; the full one must)
+  [ -z "$END" ] && [ -z "${SLAGDEM_MAX_STEPS:-}" ] && status=1
+fi
+# the first-impact distributions over the whole runs (the main job's body-force runs, 20 ms)
+/usr/bin/python3 tools/openfoam/impact_distributions.py \
+  $(for k in "${!bf[@]}"; do printf '%s=%s ' "${labels[$k]// /_}" "${bf[$k]}"; done) \
+  $(for k in "${!drag[@]}"; do printf '%s=%s ' "${drag_labels[$k]// /_}" "${drag[$k]}"; done) > "$REPORT/first_impacts.md"
+/usr/bin/python3 tools/openfoam/matched_table.py --plateau "$REPORT" --wall-reached "$REPORT/wall_reached" \
+  --impacts "$REPORT/first_impacts.md" > "$REPORT/matched.md"
+echo "coupled_job: at both plateaus: $REPORT/report.md; at $WALL_REACHED particles at the wall: $REPORT/wall_reached/report.md;"
+echo "coupled_job: first-impact distributions: $REPORT/first_impacts.md; the table of both: $REPORT/matched.md"
 exit $status
