@@ -795,6 +795,8 @@ class Calibration(unittest.TestCase):
             self.assertTrue(os.path.isfile(os.path.join(saved, f)), f)
         p = self.tool("run", *common, "--end-time", "2e-5", "--out", os.path.join(base, "A"))
         self.assertIn("finished at t = 2e-05 s, kept", p.stdout)
+        with open(os.path.join(self.point("A"), "system", "controlDict")) as f:  # (kept as it ran)
+            self.assertRegex(f.read(), r"(?m)^writeInterval\s+2e-05;")
         # another machine: the state restored into a new folder, continued to 4e-5 s
         p = self.tool("run", *common, "--end-time", "4e-5", "--out", os.path.join(base, "B"))
         self.assertIn("restored from", p.stdout)

@@ -89,9 +89,12 @@ def times(case):
 
 def set_end_time(case, end, start):
     """endTime = end; the write interval the committed one, or the rest of the run where that is
-    shorter (OpenFOAM counts write times from the start time): the end is then a write time."""
+    shorter (OpenFOAM counts write times from the start time): the end is then a write time. (A run
+    already at its end keeps the committed interval.)"""
     v = make_coupled_cases.VARIANTS["slice"]
-    wi = min(v["write_every"] * v["interval"] * make_coupled_cases.DEM_DT, end - start)
+    wi = v["write_every"] * v["interval"] * make_coupled_cases.DEM_DT
+    if end - start > 1e-12:
+        wi = min(wi, end - start)
     path = os.path.join(case, "system", "controlDict")
     with open(path) as f:
         text = f.read()
@@ -248,7 +251,9 @@ def run_case(tag, case, state, make, args, prog="calibrate_swirl"):
     if args.until_plateau:  # (a point extended earlier goes on from where it got)
         end = max(end, times(case)[-1][0])
     while True:
-        set_end_time(case, end, times(case)[-1][0])
+        latest = times(case)[-1][0]
+        if not (same_time(latest, end) and same_time(end_time(case), end)):  # (kept as it ran)
+            set_end_time(case, end, latest)
         kept = finished(case)
         if kept:
             save_state(case, state, getattr(args, "lean", False))
