@@ -3,14 +3,15 @@
 # swirling gas of slagdemFoam drives the particles) and compares their wall layers with the
 # body-force slice runs at matched states: at both plateaus (the coupled runs' final states against
 # the reproduction's fully developed body-force runs, restored from their committed states) and at
-# the same number of particles that have reached the wall (against the main job's runs:
-# tools/main_job.sh must have run first).
+# the same number of particles that have reached the wall (against the body-force slice cases run
+# again with a frame every t*, runs/body-force-frames/); the first-impact distributions of the whole
+# runs against the main job's runs (tools/main_job.sh must have run first).
 #   tools/coupled_job.sh [--end-time T] [--wall-reached N]
 #     --end-time T      a shortened job: every coupled run to T seconds of gas time (the slices' own end
 #                       is 0.09 s) in runs/coupled-T<T>/, its report in runs/coupled-T<T>/report/
 #                       (results/ is only written by the full job)
 #     --wall-reached N  the second comparison at N particles at the wall (default 2500: every run of
-#                       both kinds gets there; the main job's SP-SW has 2611 at its end)
+#                       both kinds gets there; the body force's SP-SW has 2611 at its end, t/t* = 100)
 # Runs go to runs/coupled/<regime>/ (a copy of the committed case, its DEM run folder dem/), the
 # reports, figures and their CSVs to results/drag-vs-body-force/ (at the plateaus) and its
 # wall_reached/, the table of both to results/drag-vs-body-force/matched.md. Run it again after an
@@ -134,10 +135,27 @@ for r in "${REGIMES[@]}"; do
 done
 "$SLAGDEM" compare "${dirs[@]}" "${drag[@]}" --labels "${labels[@]}" "${drag_labels[@]}" --reference "${dirs[0]}" \
   --reanalyze --out "$REPORT"
-# 2. at the same number of particles that have reached the wall: the main job's body-force runs
-#    (frames every 10 t*) and the coupled runs (frames at the gas write times), each at its frame
-#    nearest the step at which WALL_REACHED particles had touched the wall
-bf=(); for r in "${REGIMES[@]}"; do bf+=("runs/body-force/$r-slice"); done
+# 2. at the same number of particles that have reached the wall: the body-force slice cases run again
+#    with a frame every t* (runs/body-force-frames/; the main job's runs have one every 10 t*, and
+#    the same trajectories) and the coupled runs (frames at the gas write times, every 15 t*), each at
+#    its frame nearest the step at which WALL_REACHED particles had touched the wall
+frames_one() {
+  local r=$1 dir=runs/body-force-frames/$1-slice
+  local shortened=0
+  grep -q '"shortened_by_max_steps"' "$dir/summary.json" 2>/dev/null && [ -z "${SLAGDEM_MAX_STEPS:-}" ] && shortened=1
+  if [ -f "$dir/summary.json" ] && [ "$shortened" -eq 0 ]; then
+    echo "coupled_job: $r: body-force run with a frame every t* finished earlier, kept ($dir)"
+  elif [ -d "$dir/checkpoints" ] && ls "$dir"/checkpoints/*.ckpt >/dev/null 2>&1; then
+    "$SLAGDEM" restart "$dir"
+  else
+    "$SLAGDEM" run "cases/body-force/$r/slice.yaml" --out "$dir" --force --set output.frame_every_tstar=1
+  fi
+}
+export -f frames_one
+export SLAGDEM
+mkdir -p runs/body-force-frames
+printf '%s\n' "${REGIMES[@]}" | xargs -P "$(nproc)" -I{} bash -c 'set -o pipefail; frames_one {} 2>&1 | sed -u "s/^/[{}] /"' || status=$?
+bf=(); for r in "${REGIMES[@]}"; do bf+=("runs/body-force-frames/$r-slice"); done
 short=()
 for d in "${bf[@]}" "${drag[@]}"; do
   n=$(( $(wc -l < "$d/wall_impacts.csv") - 1 ))  # (one row per particle: its first wall impact)
@@ -154,7 +172,7 @@ else
 fi
 # the first-impact distributions over the whole runs (the main job's body-force runs, 20 ms)
 /usr/bin/python3 tools/openfoam/impact_distributions.py \
-  $(for k in "${!bf[@]}"; do printf '%s=%s ' "${labels[$k]// /_}" "${bf[$k]}"; done) \
+  $(for k in "${!REGIMES[@]}"; do printf '%s=%s ' "${labels[$k]// /_}" "runs/body-force/${REGIMES[$k]}-slice"; done) \
   $(for k in "${!drag[@]}"; do printf '%s=%s ' "${drag_labels[$k]// /_}" "${drag[$k]}"; done) > "$REPORT/first_impacts.md"
 /usr/bin/python3 tools/openfoam/matched_table.py --plateau "$REPORT" --wall-reached "$REPORT/wall_reached" \
   --impacts "$REPORT/first_impacts.md" > "$REPORT/matched.md"

@@ -97,8 +97,9 @@ def main(argv=None):
     if wpath and os.path.isfile(wpath):
         wm = read_metrics(wpath)
         out.append("Each run at its frame nearest the step at which the given number of particles had touched the "
-                   "wall (`slagdem compare --wall-reached N`): the main job's body-force runs (frames every 10 t*) "
-                   "and the coupled runs (frames every 15 t*).")
+                   "wall (`slagdem compare --wall-reached N`): the body-force slice cases run with a frame every t* "
+                   "(runs/body-force-frames/) and the coupled runs (frames every 15 t*). The second row says how "
+                   "near the frames come.")
         out.append("")
         table(wm, WALL_ROWS + LAYER_ROWS, out)
     else:
