@@ -3,8 +3,8 @@
 
 On one regime's coupled slice case at one target swirl (make_coupled_cases.py --utheta U), the five
 drag laws with two-way coupling and Di Felice with one-way coupling, each with several seeds of the DEM
-insertion (particles.insertion.seed), run to --end-time (default 0.03 s = t/t* 150, the reading
-studies' end). The baseline is the shipped choice, Di Felice, two-way. For every variant and metric the
+insertion (particles.insertion.seed), run to --end-time (default 0.09 s = t/t* 450, the slice case's
+own end, by which the shipped runs are fully developed: plateau and 100 t* more). The baseline is the shipped choice, Di Felice, two-way. For every variant and metric the
 report sets the mean over the seeds against the baseline's: it **moves** the metric when
 |Δ| > 2 sqrt(σ_0² + σ_1²) (σ the sample standard deviations over the seeds), the rule of the reading
 studies (results/reproduction/report.md).
@@ -314,7 +314,7 @@ def main(argv=None):
         p.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
         p.add_argument("--drag-laws", nargs="+", choices=DRAG_LAWS, default=DRAG_LAWS)
         p.add_argument("--no-one-way", action="store_true", help="leave out Di Felice with one-way coupling")
-        p.add_argument("--end-time", type=float, default=0.03, help="[s]")
+        p.add_argument("--end-time", type=float, default=0.09, help="[s] (default: the slice's own end)")
         p.add_argument("--out", default=OUT)
         p.add_argument("--state", default=STATE)
         if name == "run":
