@@ -931,6 +931,13 @@ class Sensitivity(unittest.TestCase):
         self.assertEqual(p.stdout.count("restored from"), 6, p.stdout)
         self.assertEqual(p.stdout.count("finished at t = 2e-05 s, kept"), 6, p.stdout)
         self.assertNotIn("from t = 0 s", p.stdout)
+        # asked to go further elsewhere, a finished point saved without its checkpoint runs again from 0
+        shutil.rmtree(os.path.join(base, "runs"))
+        p = self.tool("run", "--seeds", "1", "--drag-laws", "DiFelice", "--no-one-way", "--end-time", "4e-5",
+                      "--out", os.path.join(base, "runs"), "--state", os.path.join(base, "state"))
+        self.assertIn("kept no checkpoint: run again from the start to t = 4e-05 s", p.stdout)
+        self.assertIn("from t = 0 s to 4e-05 s", p.stdout)
+        self.assertIn("finished at t = 4e-05 s", p.stdout)
 
     def test_verdict_rule(self):
         sys.path.insert(0, os.path.join(SOURCE, "tools", "openfoam"))

@@ -201,6 +201,19 @@ def save_state(case, state, lean=False):
     os.replace(tmp, state)
 
 
+def continuable(state, end):
+    """A saved state serves a run to END: it has a DEM checkpoint to go on from, or it is at END (a
+    point saved lean, without its checkpoint, is kept only as it is)."""
+    if os.path.isdir(os.path.join(state, "dem", "checkpoints")):
+        return True
+    try:
+        with open(os.path.join(state, "status.json")) as f:
+            st = json.load(f)
+    except (OSError, ValueError):
+        return False
+    return bool(st.get("whole_run")) and same_time(float(st.get("latest_time", -1)), end)
+
+
 def restore_state(state, case):
     """Copies a saved point into a freshly generated case folder."""
     for root, _dirs, files in os.walk(state):
@@ -244,9 +257,12 @@ def run_case(tag, case, state, make, args, prog="calibrate_swirl"):
         err = make()
         if err:
             return f"{tag}: {err}"
-        if os.path.isdir(state):
+        if os.path.isdir(state) and continuable(state, args.end_time):
             restore_state(state, case)
             print(f"{prog}: {tag}: restored from {state}", flush=True)
+        elif os.path.isdir(state):
+            print(f"{prog}: {tag}: its saved state ({state}) ended at its own end and kept no checkpoint: "
+                  f"run again from the start to t = {args.end_time:g} s", flush=True)
     end = args.end_time
     if args.until_plateau:  # (a point extended earlier goes on from where it got)
         end = max(end, times(case)[-1][0])
