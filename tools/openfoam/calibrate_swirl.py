@@ -11,13 +11,14 @@ of the regime's body-force slice run: the mean speed and its ratio to the body f
   tools/openfoam/calibrate_swirl.py report [--body-force DIR] [--markdown FILE] [--csv FILE]
 
 run     Points are OUT/u<U>/<regime>/ (default OUT: runs/calibration), N at a time (default 1; each
-        point is one process); --shipped: each regime at the swirl its committed case has. With --until-plateau a point goes on after --end-time in chunks of
-        --chunk-tstar t* (default 100) until `slagdem analyze`'s equilibrium detector finds a plateau
-        that began at least --after-tstar t* (default 100) before the end, or to --max-tstar (default
-        3000): the fully developed coupled runs (t* is the coupled case's time.t_star, the body-force
-        case's). Run it again to continue: a finished point is kept, a stopped one
-        continues from its latest gas write time and the DEM checkpoint of that time, and a point
-        that is not here but whose state was saved (STATE, default
+        point is one process); --shipped: each regime at the swirl its committed case has. With
+        --until-plateau a point goes on after --end-time in chunks of --chunk-tstar t* (default 100)
+        until `slagdem analyze`'s equilibrium detector finds a plateau that began at least
+        --after-tstar t* (default 100) before the end, or to --max-tstar (default 3000): the fully
+        developed coupled runs (t* is the coupled case's time.t_star, the body-force case's). Run it
+        again to continue: a finished point is kept, a stopped one continues from its latest gas
+        write time and the DEM checkpoint of that time, and a point that is not here but whose state
+        was saved (STATE, default
         results/drag-vs-body-force/calibration/state/, e.g. on another machine) is restored first.
         After a point stops (Ctrl-C, TERM) or finishes, its state is saved to STATE/u<U>/<regime>/:
         the DEM run's case.resolved.yaml, summary.json, energy.csv.gz, wall_impacts.csv.gz (and,
