@@ -32,6 +32,7 @@ import argparse
 import concurrent.futures
 import csv
 import gzip
+import json
 import math
 import os
 import re
@@ -182,6 +183,17 @@ def read_csv_any(*paths):
     return None
 
 
+def ended_at(case, state, end):
+    """The point (its run folder, or where it is not here its saved state) ran to END."""
+    if os.path.isfile(os.path.join(case, "system", "controlDict")):
+        return calibrate_swirl.same_time(calibrate_swirl.end_time(case), end)
+    try:
+        with open(os.path.join(state, "status.json")) as f:
+            return calibrate_swirl.same_time(float(json.load(f)["end_time"]), end)
+    except (OSError, ValueError, KeyError):
+        return False
+
+
 def point_metrics(args, name):
     """The metrics of one point from its run folder or, where it is not here, its state; None if not run."""
     case, state, kept = where(args, name)
@@ -189,6 +201,7 @@ def point_metrics(args, name):
     if got is None:
         return None
     t, speed, angle, whole = got
+    whole = whole and ended_at(case, state, args.end_time)  # (a point run to another end is not this one)
     s = calibrate_swirl.summary(t, speed, angle)
     m = {"whole_run": whole, "impacts": s["impacts"], "speed_mean": s["speed_mean"], "speed_std": s["speed_std"],
          "angle_mean": s["angle_mean"]}
