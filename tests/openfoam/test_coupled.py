@@ -931,6 +931,11 @@ class Sensitivity(unittest.TestCase):
         self.assertEqual(p.stdout.count("restored from"), 6, p.stdout)
         self.assertEqual(p.stdout.count("finished at t = 2e-05 s, kept"), 6, p.stdout)
         self.assertNotIn("from t = 0 s", p.stdout)
+        for n in names:  # (saved again from the restored folders: still at their end, still lean)
+            saved = os.path.join(base, "state", "nsp-nsw", "u8", n)
+            self.assertTrue(os.path.isfile(os.path.join(saved, "2e-05", "U.gz")), n)
+            self.assertFalse(os.path.exists(os.path.join(saved, "dem", "checkpoints")), n)
+            self.assertFalse(os.path.exists(os.path.join(saved, "coupling.csv.gz")), n)
         # asked to go further elsewhere, a finished point saved without its checkpoint runs again from 0
         shutil.rmtree(os.path.join(base, "runs"))
         p = self.tool("run", "--seeds", "1", "--drag-laws", "DiFelice", "--no-one-way", "--end-time", "4e-5",

@@ -167,8 +167,8 @@ def gunzip(src, dst):
 
 def save_state(case, state, lean=False):
     """Saves what the report needs and what continues the point: its latest time folder and the DEM
-    checkpoint of that time (lean: no checkpoint for a point run to its end, which is then kept but
-    cannot be continued past it)."""
+    checkpoint of that time (lean: no checkpoint and no coupling.csv for a point run to its end, which
+    is then kept but cannot be continued past it)."""
     tmp = state + ".new"
     shutil.rmtree(tmp, ignore_errors=True)
     os.makedirs(os.path.join(tmp, "dem"))
@@ -180,23 +180,27 @@ def save_state(case, state, lean=False):
                 gz(src, os.path.join(tmp, "dem", name + ".gz"))
             else:
                 shutil.copy2(src, os.path.join(tmp, "dem", name))
-    if os.path.isfile(os.path.join(case, "coupling.csv")):
+    if os.path.isfile(os.path.join(case, "coupling.csv")) and not (lean and whole_run(case)):
         gz(os.path.join(case, "coupling.csv"), os.path.join(tmp, "coupling.csv.gz"))
     with open(os.path.join(tmp, "status.json"), "w") as f:  # (what the report reads of a point not here)
         json.dump({"whole_run": whole_run(case), "end_time": end_time(case), "latest_time": times(case)[-1][0]}, f)
         f.write("\n")
     t = [n for tt, n in times(case) if tt > 0]
     ck = checkpoint_at(case, t[-1]) if t else None
-    if t and ck:  # (also for a finished point: it can be continued to a later end)
+    # the latest time folder, and the checkpoint of that time (also for a finished point: it can be
+    # continued to a later end), but for a lean one run to its end (restored without a checkpoint, its
+    # time folder is kept all the same: it is what says the point is at its end)
+    keep_time = bool(t) and (ck is not None or (lean and whole_run(case)))
+    if keep_time:
         src = os.path.join(case, t[-1])
         for root, _dirs, files in os.walk(src):
             dst = os.path.join(tmp, t[-1], os.path.relpath(root, src))
             os.makedirs(dst, exist_ok=True)
             for name in files:
                 gz(os.path.join(root, name), os.path.join(dst, name + ".gz"))
-        if not (lean and whole_run(case)):
-            os.makedirs(os.path.join(tmp, "dem", "checkpoints"))
-            gz(os.path.join(dem, "checkpoints", ck), os.path.join(tmp, "dem", "checkpoints", ck + ".gz"))
+    if keep_time and ck is not None and not (lean and whole_run(case)):
+        os.makedirs(os.path.join(tmp, "dem", "checkpoints"))
+        gz(os.path.join(dem, "checkpoints", ck), os.path.join(tmp, "dem", "checkpoints", ck + ".gz"))
     shutil.rmtree(state, ignore_errors=True)
     os.makedirs(os.path.dirname(state), exist_ok=True)
     os.replace(tmp, state)

@@ -18,8 +18,9 @@ run     Points are OUT/<regime>/u<U>/drag=<law>_coupling=<twoWay|oneWay>_seed=<s
         as calibrate_swirl.py's points (its run_case): their states are saved in STATE/<regime>/u<U>/
         <point>/ (default results/drag-vs-body-force/sensitivity/state); a finished point's without its
         DEM checkpoint (it is kept, and cannot be continued past its end). After a point finishes,
-        `slagdem analyze` of its final state is kept in STATE/../metrics/<regime>/u<U>/<point>.csv,
-        so that the report can be made where the run folders are not.
+        `slagdem analyze` of its final state is kept in STATE/../metrics/<regime>/u<U>/<point>.csv
+        with the run's smallest gas fraction, so that the report can be made where the run folders
+        are not.
 report  Per point: the first wall impacts of the whole run (number, speed mean / std, angle mean), K
         over the run's own largest K at t/t* = 100 and at the end, the smallest gas volume fraction of
         the run (coupling.csv), and the layer metrics of the final state; per variant the means over the
@@ -115,15 +116,29 @@ def slagdem():
     return s
 
 
+def min_alpha(rows):
+    """The smallest gas volume fraction of coupling.csv's rows (one-way: no α, the column empty)."""
+    alphas = [float(r["min_alpha"]) for r in rows or [] if r.get("min_alpha")]
+    return min(alphas) if alphas else math.nan
+
+
 def keep_analysis(case, kept, exe):
-    """`slagdem analyze` of the finished point's final state, kept beside the results."""
+    """`slagdem analyze` of the finished point's final state, kept beside the results with the run's
+    smallest gas fraction (a finished point's state keeps no coupling.csv)."""
     dem = os.path.join(case, "dem")
     out = os.path.join(case, "analysis")
     p = subprocess.run([exe, "analyze", dem, "--out", out, "--quiet"], capture_output=True, text=True)
     if p.returncode != 0:
         return f"slagdem analyze {dem} failed: {p.stderr.strip()[-500:]}"
     os.makedirs(os.path.dirname(kept), exist_ok=True)
-    shutil.copyfile(os.path.join(out, "metrics.csv"), kept)
+    with open(os.path.join(out, "metrics.csv")) as f:
+        text = f.read()
+    a = min_alpha(read_csv_any(os.path.join(case, "coupling.csv")))
+    if not text.endswith("\n"):
+        text += "\n"
+    text += f"coupling,min_alpha,{a!r},,real,smallest gas volume fraction of the run (coupling.csv; nan: one-way)\n"
+    with open(kept, "w") as f:
+        f.write(text)
     return None
 
 
@@ -214,15 +229,15 @@ def point_metrics(args, name):
         at = min(range(len(tt)), key=lambda i: abs(tt[i] - 100.0))
         m["k_over_max_at_100"] = k[at] / kmax if kmax > 0 and abs(tt[at] - 100.0) < 1.0 else math.nan
         m["t_over_tstar_end"] = tt[-1]
-    coupling = read_csv_any(os.path.join(case, "coupling.csv"), os.path.join(state, "coupling.csv"))
-    alphas = [float(r["min_alpha"]) for r in coupling or [] if r.get("min_alpha")]  # (one-way: no α, empty)
-    if alphas:
-        m["min_alpha"] = min(alphas)
-    metrics = read_csv_any(os.path.join(case, "analysis", "metrics.csv"), kept)
+    metrics = read_csv_any(kept) if os.path.isfile(kept) else None
+    if metrics is None:  # (no analysis kept yet: the run folder's own)
+        metrics = read_csv_any(os.path.join(case, "analysis", "metrics.csv"))
     for r in metrics or []:
         key = f"{r['group']}.{r['metric']}"
-        if key in LAYER:
-            m[key] = float(r["value"])
+        if key in LAYER or key == "coupling.min_alpha":
+            m[key.split(".", 1)[1] if key == "coupling.min_alpha" else key] = float(r["value"])
+    if not finite(m.get("min_alpha", math.nan)):
+        m["min_alpha"] = min_alpha(read_csv_any(os.path.join(case, "coupling.csv"), os.path.join(state, "coupling.csv")))
     return m
 
 
