@@ -479,18 +479,23 @@ def cmd_report(args):
                   "|---:|---|---:|---:|---|---|---|---|"] + table + [
                   "", "⟨u_θ⟩ that matches the body force's mean speed (linear between the bracketing whole runs): "
                   + (f"**{match:.3g} m/s**" if match is not None else "none (no two whole runs bracket it)"), ""]
-    text = "\n".join(lines) + "\n"
-    if args.markdown:
-        with open(args.markdown, "w") as f:
+    write_report("\n".join(lines) + "\n", rows, args.markdown, args.csv)
+    return 0
+
+
+def write_report(text, rows, markdown, csv_path):
+    """A report's Markdown to MARKDOWN (or standard output) and its rows (dicts) to CSV_PATH, if given."""
+    if markdown:
+        os.makedirs(os.path.dirname(os.path.abspath(markdown)), exist_ok=True)
+        with open(markdown, "w") as f:
             f.write(text)
     else:
         sys.stdout.write(text)
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
+    if csv_path:
+        with open(csv_path, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["regime"])
             w.writeheader()
             w.writerows(rows)
-    return 0
 
 
 def main(argv=None):

@@ -37,7 +37,6 @@ import json
 import math
 import os
 import re
-import shutil
 import signal
 import statistics
 import subprocess
@@ -317,18 +316,7 @@ def cmd_report(args):
     if missing:
         lines.append("Not finished: " + ", ".join(f"`{n}`" for n in missing) + ".")
         lines.append("")
-    text = "\n".join(lines)
-    if args.markdown:
-        os.makedirs(os.path.dirname(os.path.abspath(args.markdown)), exist_ok=True)
-        with open(args.markdown, "w") as f:
-            f.write(text)
-    else:
-        sys.stdout.write(text)
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["metric"], lineterminator="\n")
-            w.writeheader()
-            w.writerows(rows)
+    calibrate_swirl.write_report("\n".join(lines), rows, args.markdown, args.csv)
     return 0
 
 
