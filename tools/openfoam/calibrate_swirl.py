@@ -173,24 +173,26 @@ def save_state(case, state, lean=False):
     shutil.rmtree(tmp, ignore_errors=True)
     os.makedirs(os.path.join(tmp, "dem"))
     dem = os.path.join(case, "dem")
-    for name in KEPT + ([] if lean else KEPT_FINISHED if whole_run(case) else []):
+    done = whole_run(case)
+    finished_lean = lean and done  # (kept as it is: no checkpoint, no coupling.csv)
+    for name in KEPT + ([] if lean else KEPT_FINISHED if done else []):
         src = os.path.join(dem, name)
         if os.path.isfile(src):
             if name.endswith(".csv"):
                 gz(src, os.path.join(tmp, "dem", name + ".gz"))
             else:
                 shutil.copy2(src, os.path.join(tmp, "dem", name))
-    if os.path.isfile(os.path.join(case, "coupling.csv")) and not (lean and whole_run(case)):
+    if os.path.isfile(os.path.join(case, "coupling.csv")) and not finished_lean:
         gz(os.path.join(case, "coupling.csv"), os.path.join(tmp, "coupling.csv.gz"))
     with open(os.path.join(tmp, "status.json"), "w") as f:  # (what the report reads of a point not here)
-        json.dump({"whole_run": whole_run(case), "end_time": end_time(case), "latest_time": times(case)[-1][0]}, f)
+        json.dump({"whole_run": done, "end_time": end_time(case), "latest_time": times(case)[-1][0]}, f)
         f.write("\n")
     t = [n for tt, n in times(case) if tt > 0]
     ck = checkpoint_at(case, t[-1]) if t else None
     # the latest time folder, and the checkpoint of that time (also for a finished point: it can be
     # continued to a later end), but for a lean one run to its end (restored without a checkpoint, its
     # time folder is kept all the same: it is what says the point is at its end)
-    keep_time = bool(t) and (ck is not None or (lean and whole_run(case)))
+    keep_time = bool(t) and (ck is not None or finished_lean)
     if keep_time:
         src = os.path.join(case, t[-1])
         for root, _dirs, files in os.walk(src):
@@ -198,7 +200,7 @@ def save_state(case, state, lean=False):
             os.makedirs(dst, exist_ok=True)
             for name in files:
                 gz(os.path.join(root, name), os.path.join(dst, name + ".gz"))
-    if keep_time and ck is not None and not (lean and whole_run(case)):
+    if keep_time and ck is not None and not finished_lean:
         os.makedirs(os.path.join(tmp, "dem", "checkpoints"))
         gz(os.path.join(dem, "checkpoints", ck), os.path.join(tmp, "dem", "checkpoints", ck + ".gz"))
     shutil.rmtree(state, ignore_errors=True)
@@ -343,6 +345,20 @@ def plateau_verdict(case, args):
 procs = []
 
 
+def stop_on_signals():
+    """On Ctrl-C or TERM: no new point starts and the running solvers are sent TERM (they write their
+    state and stop; run_case then saves it)."""
+    def stop(signum, _frame):
+        global stopping
+        stopping = True
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+
+
 def cmd_run(args):
     args.solver = solver()
     if args.until_plateau:
@@ -358,15 +374,7 @@ def cmd_run(args):
         if not u > 0:
             fail(f"--utheta values must be > 0 m/s, got {u:g}")
 
-    def stop(signum, _frame):
-        global stopping
-        stopping = True
-        for p in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-
-    signal.signal(signal.SIGINT, stop)
-    signal.signal(signal.SIGTERM, stop)
+    stop_on_signals()
     if args.shipped:
         points = [(make_coupled_cases.UTHETA[r], r) for r in args.regimes]
     else:
@@ -383,26 +391,33 @@ def cmd_run(args):
     return 1 if errors else 0
 
 
+def read_csv_any(*paths):
+    """The rows (dicts) of the first of PATHS that exists as itself or gzipped (PATH.gz); None if none."""
+    for p in paths:
+        for path in (p, p + ".gz"):
+            if os.path.isfile(path):
+                opener = gzip.open if path.endswith(".gz") else open
+                with opener(path, "rt") as f:
+                    return list(csv.DictReader(f))
+    return None
+
+
 def impacts_of(case, state):
     """(times, speeds, angles) of the point's first wall impacts, from its run or its saved state."""
     for top in (case, state):
-        d = os.path.join(top, "dem")
-        for name in ("wall_impacts.csv", "wall_impacts.csv.gz"):
-            path = os.path.join(d, name)
-            if os.path.isfile(path):
-                opener = gzip.open if name.endswith(".gz") else open
-                with opener(path, "rt") as f:
-                    rows = list(csv.DictReader(f))
-                if top == case:
-                    done = os.path.isfile(os.path.join(case, "system", "controlDict")) and whole_run(case)
-                else:
-                    try:
-                        with open(os.path.join(state, "status.json")) as f:
-                            done = bool(json.load(f).get("whole_run"))
-                    except OSError:
-                        done = False
-                return ([float(r["time"]) for r in rows], [float(r["speed"]) for r in rows],
-                        [float(r["angle_deg"]) for r in rows], done)
+        rows = read_csv_any(os.path.join(top, "dem", "wall_impacts.csv"))
+        if rows is None:
+            continue
+        if top == case:
+            done = os.path.isfile(os.path.join(case, "system", "controlDict")) and whole_run(case)
+        else:
+            try:
+                with open(os.path.join(state, "status.json")) as f:
+                    done = bool(json.load(f).get("whole_run"))
+            except OSError:
+                done = False
+        return ([float(r["time"]) for r in rows], [float(r["speed"]) for r in rows],
+                [float(r["angle_deg"]) for r in rows], done)
     return None
 
 

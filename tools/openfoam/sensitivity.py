@@ -31,13 +31,10 @@ Errors in the arguments exit with 2.
 """
 import argparse
 import concurrent.futures
-import csv
-import gzip
 import json
 import math
 import os
 import re
-import signal
 import statistics
 import subprocess
 import sys
@@ -45,14 +42,13 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
-import calibrate_swirl  # noqa: E402  (run_case, impacts_of, summary)
+import calibrate_swirl  # noqa: E402  (run_case, impacts_of, summary, read_csv_any, stop_on_signals)
 import make_coupled_cases  # noqa: E402
 
 DRAG_LAWS = ["DiFelice", "SchillerNaumann", "Gidaspow", "KochHill", "Beetstra"]
 BASELINE = ("DiFelice", "twoWay")
 OUT = os.path.join(ROOT, "runs", "sensitivity")
 STATE = os.path.join(ROOT, "results", "drag-vs-body-force", "sensitivity", "state")
-RESULTS = os.path.join(ROOT, "results", "drag-vs-body-force", "sensitivity")
 # the layer metrics of the final state (group.metric of `slagdem analyze`'s metrics.csv)
 LAYER = ["layer.thickness_h90", "layer.layers_h90", "layer.peak_solid_fraction", "layer.first_layer_void_fraction",
          "layer.wall_coverage", "layer.azimuthal_cv", "regions.share_touching_wall", "contacts.coordination",
@@ -132,7 +128,7 @@ def keep_analysis(case, kept, exe):
     os.makedirs(os.path.dirname(kept), exist_ok=True)
     with open(os.path.join(out, "metrics.csv")) as f:
         text = f.read()
-    a = min_alpha(read_csv_any(os.path.join(case, "coupling.csv")))
+    a = min_alpha(calibrate_swirl.read_csv_any(os.path.join(case, "coupling.csv")))
     if not text.endswith("\n"):
         text += "\n"
     text += f"coupling,min_alpha,{a!r},,real,smallest gas volume fraction of the run (coupling.csv; nan: one-way)\n"
@@ -149,14 +145,7 @@ def cmd_run(args):
     if args.end_time <= 0:
         fail(f"--end-time must be > 0 s, got {args.end_time:g}")
 
-    def stop(signum, _frame):
-        calibrate_swirl.stopping = True
-        for p in calibrate_swirl.procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-
-    signal.signal(signal.SIGINT, stop)
-    signal.signal(signal.SIGTERM, stop)
+    calibrate_swirl.stop_on_signals()
 
     def one(pt):
         if calibrate_swirl.stopping:
@@ -187,16 +176,6 @@ def cmd_run(args):
     return 1 if errors else 0
 
 
-def read_csv_any(*paths):
-    for p in paths:
-        for path in (p, p + ".gz"):
-            if os.path.isfile(path):
-                opener = gzip.open if path.endswith(".gz") else open
-                with opener(path, "rt") as f:
-                    return list(csv.DictReader(f))
-    return None
-
-
 def ended_at(case, state, end):
     """The point (its run folder, or where it is not here its saved state) ran to END."""
     if os.path.isfile(os.path.join(case, "system", "controlDict")):
@@ -219,7 +198,7 @@ def point_metrics(args, name):
     s = calibrate_swirl.summary(t, speed, angle)
     m = {"whole_run": whole, "impacts": s["impacts"], "speed_mean": s["speed_mean"], "speed_std": s["speed_std"],
          "angle_mean": s["angle_mean"]}
-    energy = read_csv_any(os.path.join(case, "dem", "energy.csv"), os.path.join(state, "dem", "energy.csv"))
+    energy = calibrate_swirl.read_csv_any(os.path.join(case, "dem", "energy.csv"), os.path.join(state, "dem", "energy.csv"))
     if energy:
         tt = [float(r["t_over_tstar"]) for r in energy]
         k = [float(r["kinetic_energy"]) for r in energy]
@@ -228,15 +207,17 @@ def point_metrics(args, name):
         at = min(range(len(tt)), key=lambda i: abs(tt[i] - 100.0))
         m["k_over_max_at_100"] = k[at] / kmax if kmax > 0 and abs(tt[at] - 100.0) < 1.0 else math.nan
         m["t_over_tstar_end"] = tt[-1]
-    metrics = read_csv_any(kept) if os.path.isfile(kept) else None
+    metrics = calibrate_swirl.read_csv_any(kept) if os.path.isfile(kept) else None
     if metrics is None:  # (no analysis kept yet: the run folder's own)
-        metrics = read_csv_any(os.path.join(case, "analysis", "metrics.csv"))
+        metrics = calibrate_swirl.read_csv_any(os.path.join(case, "analysis", "metrics.csv"))
     for r in metrics or []:
         key = f"{r['group']}.{r['metric']}"
-        if key in LAYER or key == "coupling.min_alpha":
-            m[key.split(".", 1)[1] if key == "coupling.min_alpha" else key] = float(r["value"])
+        if key in LAYER:
+            m[key] = float(r["value"])
+        elif key == "coupling.min_alpha":  # (written with the kept analysis)
+            m["min_alpha"] = float(r["value"])
     if not finite(m.get("min_alpha", math.nan)):
-        m["min_alpha"] = min_alpha(read_csv_any(os.path.join(case, "coupling.csv"), os.path.join(state, "coupling.csv")))
+        m["min_alpha"] = min_alpha(calibrate_swirl.read_csv_any(os.path.join(case, "coupling.csv"), os.path.join(state, "coupling.csv")))
     return m
 
 
